@@ -1,0 +1,30 @@
+#include "api/mission_registry.h"
+
+namespace vertiplan::api {
+namespace {
+
+// Every mission kind of this build, in the order GET /v1/missions lists them.
+const std::vector<std::unique_ptr<MissionHandler>>& Handlers() {
+  static const auto* handlers = [] {
+    auto* v = new std::vector<std::unique_ptr<MissionHandler>>();
+    return v;
+  }();
+  return *handlers;
+}
+
+}  // namespace
+
+const MissionHandler* FindMissionHandler(std::string_view kind) {
+  for (const auto& h : Handlers()) {
+    if (h->kind() == kind) return h.get();
+  }
+  return nullptr;
+}
+
+std::vector<const MissionHandler*> AllMissionHandlers() {
+  std::vector<const MissionHandler*> out;
+  for (const auto& h : Handlers()) out.push_back(h.get());
+  return out;
+}
+
+}  // namespace vertiplan::api

@@ -1,0 +1,34 @@
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace vertiplan::api {
+
+// Outcome of a plan. Codes from the shared registry (service-conventions §5.8).
+enum class PlanStatus {
+  kOk,            // converged and certified
+  kNotConverged,  // iteration limit; best iterate returned
+  kDeadline,      // deadline hit; best iterate returned
+  kCancelled,
+  kNoSolution,  // infeasible or diverged
+  kInvalidInput,
+  kNotImplemented,
+  kInternal,
+};
+
+// The v1 response envelope (proto/json/v1/plan_response.schema.json).
+struct PlanResponse {
+  std::string request_id;
+  PlanStatus status = PlanStatus::kInternal;
+  std::string message = "no solve ran";
+  nlohmann::json trajectory = nlohmann::json::object();
+  nlohmann::json report =
+      nlohmann::json::object();  // iterations, timings, history
+  // {"passed": bool, ...figures}: whether the plan was verified to fly.
+  nlohmann::json certificate = {{"passed", false}};
+  nlohmann::json warm_start = nullptr;  // which cache entry was used, if any
+};
+
+}  // namespace vertiplan::api

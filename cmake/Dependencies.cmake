@@ -1,0 +1,20 @@
+# Every dependency is a Debian 12 package installed by scripts/install-deps.sh.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian ships cpp-httplib as a shared library without a CMake package; the
+# pkg-config Cflags carry the CPPHTTPLIB_*_SUPPORT defines the .so was built with.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+if(VERTIPLAN_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(VERTIPLAN_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

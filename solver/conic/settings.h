@@ -1,0 +1,30 @@
+#pragma once
+
+#include <string>
+
+namespace vertiplan::conic {
+
+// Interior-point settings. Every field has a documented default.
+struct Settings {
+  int max_iterations = 100;
+  double time_limit_s = 0.0;  // 0: no limit
+  double tol_feas = 1e-8;     // relative primal/dual residual
+  double tol_gap_abs = 1e-8;
+  double tol_gap_rel = 1e-8;
+  double tol_infeas = 1e-8;  // certificate tolerance
+  double reduced_tol_factor =
+      1e4;                  // "almost solved" when tolerances * factor met
+  bool equilibrate = true;  // Ruiz equilibration
+  int equilibrate_iterations = 10;
+  double static_regularization = 1e-8;
+  double dynamic_regularization_eps = 1e-13;
+  double dynamic_regularization_delta = 2e-7;
+  int refinement_steps = 10;
+  std::string kkt_backend = "auto";  // name of the LDL' backend
+  int verbosity = 0;  // 0 silent, 1 summary, 2 per iteration (stderr)
+
+  // Empty when valid; otherwise "Settings.<field> = <value>: <rule>".
+  std::string Validate() const;
+};
+
+}  // namespace vertiplan::conic

@@ -1,0 +1,28 @@
+# Tests mirror the source tree: tests/solver/conic/..., tests/api/..., tests/service/...
+# Each folder with tests has a CMakeLists.txt calling vertiplan_add_gtest().
+include(GoogleTest)
+
+# vertiplan_add_gtest(NAME <name> SOURCES <files...> LIBS <targets...> [LABELS <l...>] [TIMEOUT <s>])
+function(vertiplan_add_gtest)
+  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${T_NAME} PRIVATE
+    VERTIPLAN_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    VERTIPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VERTIPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  set(_props TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    list(APPEND _props LABELS "${T_LABELS}")
+  endif()
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
+endfunction()
+
+file(GLOB_RECURSE _test_lists CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(_f ${_test_lists})
+  get_filename_component(_d ${_f} DIRECTORY)
+  add_subdirectory(${_d})
+endforeach()
