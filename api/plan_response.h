@@ -29,6 +29,9 @@ struct PlanResponse {
   // {"passed": bool, ...figures}: whether the plan was verified to fly.
   nlohmann::json certificate = {{"passed", false}};
   nlohmann::json warm_start = nullptr;  // which cache entry was used, if any
+  // RFC 9457 problem object (api/problem_details.h) when the plan failed
+  // before or instead of a solve (invalid input, not implemented, ...).
+  nlohmann::json error = nullptr;
 };
 
 }  // namespace vertiplan::api

@@ -1,0 +1,32 @@
+#include "api/request_parsing.h"
+
+#include <string>
+
+#include "api/error_codes.h"
+
+namespace vertiplan::api {
+
+std::optional<nlohmann::json> ParseRequestBody(std::string_view body,
+                                               const RequestLimits& limits,
+                                               ValidationErrors* errors) {
+  if (body.size() > limits.max_body_bytes) {
+    errors->push_back({"", std::string(codes::kTooLarge),
+                       "body is " + std::to_string(body.size()) +
+                           " bytes; the limit is " +
+                           std::to_string(limits.max_body_bytes)});
+    return std::nullopt;
+  }
+  try {
+    return nlohmann::json::parse(body);
+  } catch (const nlohmann::json::parse_error& e) {
+    errors->push_back({"", std::string(codes::kMalformedJson),
+                       "not well-formed JSON at byte " +
+                           std::to_string(e.byte) + ": " + e.what()});
+  } catch (const std::exception& e) {
+    errors->push_back({"", std::string(codes::kMalformedJson),
+                       std::string("not well-formed JSON: ") + e.what()});
+  }
+  return std::nullopt;
+}
+
+}  // namespace vertiplan::api

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "api/validation_error.h"
+
+namespace vertiplan::api {
+
+// Checks the v1 envelope (everything but the mission's own parameters) and
+// appends one error per violation, each with an RFC 6901 pointer, a code
+// from api/error_codes.h and a message naming the rule. Never stops at the
+// first violation.
+void ValidateEnvelope(const nlohmann::json& request, ValidationErrors* errors);
+
+// The whole contract: the envelope, then mission.kind against the registry
+// (unknown_mission_kind listing the known kinds, or not_implemented for a
+// documented kind this build lacks), then the mission's parameters through
+// its MissionHandler::Validate. Mission parameters are checked even when the
+// envelope has errors, so a client sees every violation at once.
+void ValidatePlanRequest(const nlohmann::json& request,
+                         ValidationErrors* errors);
+
+}  // namespace vertiplan::api
