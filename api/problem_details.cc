@@ -64,8 +64,7 @@ ProblemDetails MakeValidationProblem(const ValidationErrors& errors,
     }
     if (errors.size() == 1) {
       const auto& e = errors.front();
-      detail = (e.pointer.empty() ? std::string("(document)") : e.pointer) +
-               ": " + e.message;
+      detail = e.pointer.empty() ? e.message : e.pointer + ": " + e.message;
     } else {
       detail = std::to_string(errors.size()) +
                " violations of the request contract; see \"errors\"";

@@ -9,7 +9,6 @@
 #include "api/error_codes.h"
 #include "api/json_pointer.h"
 #include "api/mission_kinds.h"
-#include "api/mission_registry.h"
 #include "api/plan_codec.h"
 #include "api/request_limits.h"
 #include "api/rfc3339.h"
@@ -228,9 +227,9 @@ const std::string* CheckMission(const json& request, ValidationErrors* errors) {
   return &s;
 }
 
-std::string KnownKindsList() {
+std::string KnownKindsList(const MissionCatalog& missions) {
   std::string out;
-  for (const MissionHandler* h : AllMissionHandlers()) {
+  for (const MissionHandler* h : missions.All()) {
     if (!out.empty()) out += ", ";
     out += h->kind();
   }
@@ -284,7 +283,8 @@ void ValidateEnvelope(const json& request, ValidationErrors* errors) {
   CheckDeadline(request, errors);
 }
 
-void ValidatePlanRequest(const json& request, ValidationErrors* errors) {
+void ValidatePlanRequest(const json& request, ValidationErrors* errors,
+                         const MissionCatalog& missions) {
   ValidateEnvelope(request, errors);
   if (!request.is_object()) return;
   const auto mission = request.find("mission");
@@ -297,7 +297,7 @@ void ValidatePlanRequest(const json& request, ValidationErrors* errors) {
   for (char c : s) {
     if (!KindChar(c)) return;
   }
-  if (const MissionHandler* h = FindMissionHandler(s)) {
+  if (const MissionHandler* h = missions.Find(s)) {
     h->Validate(request, errors);
     return;
   }
@@ -306,10 +306,11 @@ void ValidatePlanRequest(const json& request, ValidationErrors* errors) {
         "mission kind \"" + s +
             "\" is documented but not implemented in this build (known "
             "kinds: " +
-            KnownKindsList() + ")");
+            KnownKindsList(missions) + ")");
   } else {
     Add(errors, "/mission/kind", codes::kUnknownMissionKind,
-        "unknown mission kind \"" + s + "\"; known kinds: " + KnownKindsList());
+        "unknown mission kind \"" + s +
+            "\"; known kinds: " + KnownKindsList(missions));
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/mission_catalog.h"
 #include "api/validation_error.h"
 
 namespace vertiplan::api {
@@ -18,6 +19,7 @@ void ValidateEnvelope(const nlohmann::json& request, ValidationErrors* errors);
 // its MissionHandler::Validate. Mission parameters are checked even when the
 // envelope has errors, so a client sees every violation at once.
 void ValidatePlanRequest(const nlohmann::json& request,
-                         ValidationErrors* errors);
+                         ValidationErrors* errors,
+                         const MissionCatalog& missions = BuiltinMissions());
 
 }  // namespace vertiplan::api

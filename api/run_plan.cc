@@ -5,7 +5,6 @@
 #include <string>
 
 #include "api/error_codes.h"
-#include "api/mission_registry.h"
 #include "api/plan_codec.h"
 #include "api/problem_details.h"
 #include "api/request_deadline.h"
@@ -52,17 +51,17 @@ json Internal(const std::string& request_id, const std::string& detail) {
 }
 
 json RunValidated(const json& request, const SolveControl& control,
-                  std::string* request_id) {
+                  const MissionCatalog& missions, std::string* request_id) {
   *request_id = RequestIdOf(request);
   ValidationErrors errors;
-  ValidatePlanRequest(request, &errors);
+  ValidatePlanRequest(request, &errors, missions);
   if (!errors.empty()) return InvalidResponse(errors, *request_id);
   std::optional<PlanRequest> decoded = DecodePlanRequest(request, &errors);
   if (!decoded) return InvalidResponse(errors, *request_id);
   PlanRequest& req = *decoded;
   req.request_id = *request_id;
 
-  const MissionHandler* handler = FindMissionHandler(req.mission_kind);
+  const MissionHandler* handler = missions.Find(req.mission_kind);
   if (handler == nullptr) {
     // ValidatePlanRequest rejects unknown kinds, so this is a registry bug.
     return Internal(req.request_id, "no handler for validated mission kind \"" +
@@ -125,10 +124,11 @@ PlanResponse FailureResponse(std::string request_id, PlanStatus status,
   return r;
 }
 
-json RunPlan(const json& request, const SolveControl& control) {
+json RunPlan(const json& request, const SolveControl& control,
+             const MissionCatalog& missions) {
   std::string request_id;
   try {
-    return RunValidated(request, control, &request_id);
+    return RunValidated(request, control, missions, &request_id);
   } catch (const std::exception& e) {
     if (request_id.empty()) request_id = GenerateUuidV4();
     return Internal(request_id,
@@ -140,7 +140,7 @@ json RunPlan(const json& request, const SolveControl& control) {
 }
 
 json RunPlanBody(std::string_view body, const SolveControl& control,
-                 const RequestLimits& limits) {
+                 const RequestLimits& limits, const MissionCatalog& missions) {
   ValidationErrors errors;
   std::optional<json> parsed = ParseRequestBody(body, limits, &errors);
   if (!parsed) {
@@ -150,7 +150,7 @@ json RunPlanBody(std::string_view body, const SolveControl& control,
       return json{{"status", "internal"}, {"message", "encoding failed"}};
     }
   }
-  return RunPlan(*parsed, control);
+  return RunPlan(*parsed, control, missions);
 }
 
 }  // namespace vertiplan::api

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/mission_catalog.h"
 #include "api/plan_response.h"
 #include "api/request_limits.h"
 #include "api/solve_control.h"
@@ -20,12 +21,14 @@ namespace vertiplan::api {
 // a deadline already past gives status "deadline" with code
 // deadline_passed, unsolved.
 nlohmann::json RunPlan(const nlohmann::json& request,
-                       const SolveControl& control);
+                       const SolveControl& control,
+                       const MissionCatalog& missions = BuiltinMissions());
 
 // Same on a raw body: too_large / malformed_json become an "invalid_input"
 // response whose error is the problem.
 nlohmann::json RunPlanBody(std::string_view body, const SolveControl& control,
-                           const RequestLimits& limits = {});
+                           const RequestLimits& limits = {},
+                           const MissionCatalog& missions = BuiltinMissions());
 
 // The PlanResponse form of a pipeline failure before any solve.
 PlanResponse FailureResponse(std::string request_id, PlanStatus status,
