@@ -19,9 +19,14 @@ std::optional<nlohmann::json> ParseRequestBody(std::string_view body,
   try {
     return nlohmann::json::parse(body);
   } catch (const nlohmann::json::parse_error& e) {
+    // what() starts with "[json.exception.parse_error.N] "; keep the rest.
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) {
+      what = what.substr(pos + 2);
+    }
     errors->push_back({"", std::string(codes::kMalformedJson),
-                       "not well-formed JSON at byte " +
-                           std::to_string(e.byte) + ": " + e.what()});
+                       "not well-formed JSON (byte " + std::to_string(e.byte) +
+                           "): " + what});
   } catch (const std::exception& e) {
     errors->push_back({"", std::string(codes::kMalformedJson),
                        std::string("not well-formed JSON: ") + e.what()});

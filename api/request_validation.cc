@@ -81,8 +81,10 @@ void CheckInteger(const json& v, const std::string& pointer, std::int64_t lo,
   const std::string range =
       "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (v.is_number_unsigned()) {
+    // Parsed non-negative literals arrive as unsigned; check both bounds.
     const auto u = v.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(hi)) {
+    if (u > static_cast<std::uint64_t>(hi) ||
+        (lo > 0 && u < static_cast<std::uint64_t>(lo))) {
       Add(errors, pointer, codes::kOutOfRange,
           "must be an integer in " + range + " (got " + std::to_string(u) +
               ")");
