@@ -3,6 +3,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "api/mission_handler.h"
 
 namespace vertiplan::api {
@@ -15,6 +17,11 @@ class MissionCatalog {
   virtual const MissionHandler* Find(std::string_view kind) const = 0;
   virtual std::vector<const MissionHandler*> All() const = 0;
 };
+
+// For GET /v1/missions: {"missions": [{"kind": ..., "parameters":
+// Describe()}, ...]} in registry order, plus "documented_kinds" (every kind
+// the v1 contract names, implemented or not).
+nlohmann::json DescribeMissions(const MissionCatalog& missions);
 
 // The handlers registered in this build (FindMissionHandler /
 // AllMissionHandlers).

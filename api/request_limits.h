@@ -28,9 +28,12 @@ inline constexpr double kMaxTolerance = 1.0;  // and > 0
 struct RequestLimits {
   // Bodies above this are rejected with too_large (HTTP 413).
   std::size_t max_body_bytes = 1 << 20;  // 1 MiB
+  // Arrays/objects nested deeper than this are rejected with too_large.
+  std::size_t max_depth = 32;
   // "" or a message naming the bad field and the rule.
   std::string Validate() const {
     if (max_body_bytes == 0) return "max_body_bytes: must be > 0";
+    if (max_depth == 0) return "max_depth: must be > 0";
     return "";
   }
 };

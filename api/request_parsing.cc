@@ -16,8 +16,21 @@ std::optional<nlohmann::json> ParseRequestBody(std::string_view body,
                            std::to_string(limits.max_body_bytes)});
     return std::nullopt;
   }
+  struct TooDeep {};
   try {
-    return nlohmann::json::parse(body);
+    return nlohmann::json::parse(
+        body, [&](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+          // Deep nesting is never a plan; refusing it keeps recursive code
+          // downstream (handlers, dump()) off the edge of the stack.
+          if (static_cast<std::size_t>(depth) > limits.max_depth) {
+            throw TooDeep{};
+          }
+          return true;
+        });
+  } catch (const TooDeep&) {
+    errors->push_back({"", std::string(codes::kTooLarge),
+                       "nesting is deeper than the limit of " +
+                           std::to_string(limits.max_depth) + " levels"});
   } catch (const nlohmann::json::parse_error& e) {
     // what() starts with "[json.exception.parse_error.N] "; keep the rest.
     std::string what = e.what();

@@ -10,9 +10,10 @@
 
 namespace vertiplan::api {
 
-// Raw body -> JSON. Appends too_large (body over limits.max_body_bytes) or
-// malformed_json (with the byte offset of the parse failure) at pointer ""
-// and returns nullopt on failure. Never throws.
+// Raw body -> JSON. Appends too_large (body over limits.max_body_bytes, or
+// nesting deeper than limits.max_depth) or malformed_json (with the byte offset
+// of the parse failure) at pointer "" and returns nullopt on failure. Never
+// throws.
 std::optional<nlohmann::json> ParseRequestBody(std::string_view body,
                                                const RequestLimits& limits,
                                                ValidationErrors* errors);

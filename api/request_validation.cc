@@ -240,6 +240,14 @@ std::string KnownKindsList(const MissionCatalog& missions) {
 
 }  // namespace
 
+bool IsValidRequestId(std::string_view id) {
+  if (id.empty() || id.size() > limits::kMaxRequestIdLength) return false;
+  for (char c : id) {
+    if (!IdChar(c)) return false;
+  }
+  return true;
+}
+
 void ValidateEnvelope(const json& request, ValidationErrors* errors) {
   if (!request.is_object()) {
     Add(errors, "", codes::kWrongType,

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string_view>
+
 #include <nlohmann/json.hpp>
 
 #include "api/mission_catalog.h"
@@ -12,6 +14,10 @@ namespace vertiplan::api {
 // from api/error_codes.h and a message naming the rule. Never stops at the
 // first violation.
 void ValidateEnvelope(const nlohmann::json& request, ValidationErrors* errors);
+
+// The request_id rule alone (1-128 characters of A-Z a-z 0-9 . _ : -), for
+// transports that take an id from a header such as X-Request-ID.
+bool IsValidRequestId(std::string_view id);
 
 // The whole contract: the envelope, then mission.kind against the registry
 // (unknown_mission_kind listing the known kinds, or not_implemented for a

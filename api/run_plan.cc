@@ -22,14 +22,9 @@ using nlohmann::json;
 std::string RequestIdOf(const json& request) {
   if (request.is_object()) {
     if (auto it = request.find("request_id");
-        it != request.end() && it->is_string()) {
-      ValidationErrors probe;
-      ValidateEnvelope(json{{"request_id", *it},
-                            {"site_id", "x"},
-                            {"vehicle", "x"},
-                            {"mission", {{"kind", "x"}}}},
-                       &probe);
-      if (probe.empty()) return it->get<std::string>();
+        it != request.end() && it->is_string() &&
+        IsValidRequestId(it->get_ref<const std::string&>())) {
+      return it->get<std::string>();
     }
   }
   return GenerateUuidV4();

@@ -237,6 +237,16 @@ TEST(ApiValidation, AcceptsValidVariantsThatTheSchemaAcceptsToo) {
   }
 }
 
+TEST(ApiValidation, RequestIdRuleStandsAlone) {
+  EXPECT_TRUE(IsValidRequestId("3f2b8c1e-9d4a-4c7b-8e21-0a5f6d7c8b9e"));
+  EXPECT_TRUE(IsValidRequestId("job:42.a_b"));
+  EXPECT_TRUE(IsValidRequestId(std::string(128, 'x')));
+  EXPECT_FALSE(IsValidRequestId(std::string(129, 'x')));
+  EXPECT_FALSE(IsValidRequestId(""));
+  EXPECT_FALSE(IsValidRequestId("a b"));
+  EXPECT_FALSE(IsValidRequestId("a/b"));
+}
+
 TEST(ApiValidation, ReportsEveryViolationNotJustTheFirst) {
   const json r = testing::ReadJsonFile(testing::SourcePath(
       "proto/json/v1/examples/invalid_envelope_many_violations.json"));

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <stdexcept>
 
+#include "api/request_parsing.h"
 #include "api/uuid.h"
 #include "tests/api/mini_json_schema.h"
 #include "tests/api/test_requests.h"
@@ -221,6 +222,53 @@ TEST(ApiRunPlan, CancelledBeforeStartIsNotSolved) {
   EXPECT_EQ(out["status"], "cancelled");
   EXPECT_EQ(h.solves, 0);
   ExpectSchemaValid(out);
+}
+
+}  // namespace
+}  // namespace vertiplan::api
+
+namespace vertiplan::api {
+namespace {
+
+TEST(ApiRequestParsing, RefusesDeepNestingAsTooLarge) {
+  RequestLimits limits;
+  limits.max_depth = 4;
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseRequestBody("{\"a\":[[[1]]]}", limits, &errors));
+  EXPECT_TRUE(errors.empty());
+  EXPECT_FALSE(ParseRequestBody("{\"a\":[[[[1]]]]}", limits, &errors));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].code, "too_large");
+  EXPECT_NE(errors[0].message.find("4"), std::string::npos);
+
+  // 400000 levels with the default limit: refused, not a stack overflow.
+  const std::string deep = std::string(400000, '[') + std::string(400000, ']');
+  errors.clear();
+  EXPECT_FALSE(ParseRequestBody(deep, RequestLimits{}, &errors));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].code, "too_large");
+}
+
+TEST(ApiRequestParsing, LimitsValidateNamesTheField) {
+  RequestLimits l;
+  EXPECT_EQ(l.Validate(), "");
+  l.max_depth = 0;
+  EXPECT_NE(l.Validate().find("max_depth"), std::string::npos);
+  l = RequestLimits{};
+  l.max_body_bytes = 0;
+  EXPECT_NE(l.Validate().find("max_body_bytes"), std::string::npos);
+}
+
+TEST(ApiMissions, DescribeListsHandlersAndDocumentedKinds) {
+  FakeHandler h;
+  const json d = DescribeMissions(FakeCatalog(&h));
+  ASSERT_EQ(d["missions"].size(), 1u);
+  EXPECT_EQ(d["missions"][0]["kind"], "fake_kind");
+  EXPECT_TRUE(d["missions"][0]["parameters"].is_object());
+  EXPECT_EQ(d["documented_kinds"], json({"cruise_descent", "runway_landing",
+                                         "vtol_takeoff", "vtol_landing"}));
+  EXPECT_EQ(DescribeMissions(BuiltinMissions())["missions"].size(),
+            BuiltinMissions().All().size());
 }
 
 }  // namespace

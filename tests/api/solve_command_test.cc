@@ -161,6 +161,16 @@ TEST_F(ApiSolveCommand, OutWritesTheFileAndLeavesStdoutEmpty) {
   EXPECT_EQ(json::parse(Slurp(out))["code"], "unknown_mission_kind");
 }
 
+TEST_F(ApiSolveCommand, NoCsvForARequestRefusedBeforeSolving) {
+  const auto req = Write("r.json", Request("teleport").dump());
+  const fs::path csv = dir_ / "plan.csv";
+  const CommandRun r =
+      Solve("'" + req.string() + "' --csv '" + csv.string() + "'");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_FALSE(fs::exists(csv));
+  EXPECT_EQ(json::parse(r.out)["code"], "unknown_mission_kind");
+}
+
 TEST_F(ApiSolveCommand, UnwritableOutExits73) {
   const auto req = Write("r.json", Request("teleport").dump());
   const CommandRun r =
