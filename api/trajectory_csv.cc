@@ -1,6 +1,7 @@
 #include "api/trajectory_csv.h"
 
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
@@ -18,11 +19,12 @@ bool NumericArray(const json& v) {
   return true;
 }
 
-// Width of an array of equal-length numeric rows, or nullopt.
-std::optional<std::size_t> RowWidth(const json& v) {
-  if (!v.is_array() || v.empty()) return std::nullopt;
-  const std::size_t w = NumericArray(v.front()) ? v.front().size() : 0;
-  if (w == 0) return std::nullopt;
+// Length shared by every inner numeric array, or nullopt.
+std::optional<std::size_t> InnerLength(const json& v) {
+  if (!v.is_array() || v.empty() || !NumericArray(v.front())) {
+    return std::nullopt;
+  }
+  const std::size_t w = v.front().size();
   for (const auto& row : v) {
     if (!NumericArray(row) || row.size() != w) return std::nullopt;
   }
@@ -37,7 +39,7 @@ std::size_t SampleCount(const json& phase) {
     if (NumericArray(v)) return v.size();
   }
   for (const auto& [k, v] : phase.items()) {
-    if (RowWidth(v)) return v.size();
+    if (InnerLength(v)) return v.size();
   }
   return 0;
 }
@@ -59,13 +61,36 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
-struct Column {
-  std::string member;
-  std::optional<std::size_t> index;  // set for a row-array member
-  std::string header() const {
-    return index ? member + "[" + std::to_string(*index) + "]" : member;
+// One CSV column of one phase: how to read sample `row`.
+using Reader = std::function<const json*(std::size_t row)>;
+
+// Flattens a phase into header -> reader, in key order.
+void Collect(const json& obj, const std::string& prefix, std::size_t n,
+             std::vector<std::pair<std::string, Reader>>* out) {
+  for (const auto& [k, v] : obj.items()) {
+    const std::string name = prefix.empty() ? k : prefix + "." + k;
+    const json* member = &v;
+    if (v.is_object()) {
+      Collect(v, name, n, out);
+    } else if (NumericArray(v) && v.size() == n) {
+      out->push_back({name, [member](std::size_t r) { return &(*member)[r]; }});
+    } else if (auto w = InnerLength(v)) {
+      if (v.size() == n) {  // one row per sample
+        for (std::size_t i = 0; i < *w; ++i) {
+          out->push_back(
+              {name + "[" + std::to_string(i) + "]",
+               [member, i](std::size_t r) { return &(*member)[r][i]; }});
+        }
+      } else if (*w == n) {  // one array per component
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          out->push_back(
+              {name + "[" + std::to_string(i) + "]",
+               [member, i](std::size_t r) { return &(*member)[i][r]; }});
+        }
+      }
+    }
   }
-};
+}
 
 }  // namespace
 
@@ -81,50 +106,36 @@ std::string WriteTrajectoryCsv(const json& trajectory, std::ostream& out) {
   }
   if (phases.empty()) return "trajectory has no phases";
 
-  std::vector<Column> columns;
-  std::map<std::string, std::size_t> seen;  // header -> column
-  for (const json* p : phases) {
-    const std::size_t n = SampleCount(*p);
-    for (const auto& [k, v] : p->items()) {
-      if (v.size() != n) continue;
-      if (NumericArray(v)) {
-        if (seen.emplace(k, columns.size()).second) columns.push_back({k, {}});
-      } else if (auto w = RowWidth(v)) {
-        for (std::size_t i = 0; i < *w; ++i) {
-          Column c{k, i};
-          if (seen.emplace(c.header(), columns.size()).second) {
-            columns.push_back(c);
-          }
-        }
-      }
+  std::vector<std::string> headers;
+  std::map<std::string, std::size_t> column_of;
+  std::vector<std::map<std::size_t, Reader>> readers(phases.size());
+  std::vector<std::size_t> counts(phases.size());
+  for (std::size_t pi = 0; pi < phases.size(); ++pi) {
+    counts[pi] = SampleCount(*phases[pi]);
+    std::vector<std::pair<std::string, Reader>> cols;
+    Collect(*phases[pi], "", counts[pi], &cols);
+    for (auto& [h, r] : cols) {
+      auto [it, inserted] = column_of.emplace(h, headers.size());
+      if (inserted) headers.push_back(h);
+      readers[pi][it->second] = std::move(r);
     }
   }
-  if (columns.empty()) return "trajectory has no numeric sample arrays";
+  if (headers.empty()) return "trajectory has no numeric sample arrays";
 
   out << "phase";
-  for (const auto& c : columns) out << ',' << Quote(c.header());
+  for (const auto& h : headers) out << ',' << Quote(h);
   out << '\n';
   for (std::size_t pi = 0; pi < phases.size(); ++pi) {
     const json& p = *phases[pi];
-    const std::size_t n = SampleCount(p);
     const std::string name = p.contains("name") && p["name"].is_string()
                                  ? p["name"].get<std::string>()
                                  : std::to_string(pi);
-    for (std::size_t row = 0; row < n; ++row) {
+    for (std::size_t row = 0; row < counts[pi]; ++row) {
       out << Quote(name);
-      for (const auto& c : columns) {
+      for (std::size_t c = 0; c < headers.size(); ++c) {
         out << ',';
-        auto it = p.find(c.member);
-        if (it == p.end() || it->size() != n) continue;
-        const json& cell = (*it)[row];
-        if (c.index) {
-          if (cell.is_array() && *c.index < cell.size() &&
-              cell[*c.index].is_number()) {
-            out << Cell(cell[*c.index]);
-          }
-        } else if (cell.is_number()) {
-          out << Cell(cell);
-        }
+        const auto it = readers[pi].find(c);
+        if (it != readers[pi].end()) out << Cell(*it->second(row));
       }
       out << '\n';
     }

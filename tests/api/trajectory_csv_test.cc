@@ -61,3 +61,24 @@ TEST(ApiTrajectoryCsv, SaysWhyWhenThereIsNothingToWrite) {
 
 }  // namespace
 }  // namespace vertiplan::api
+
+namespace vertiplan::api {
+namespace {
+
+TEST(ApiTrajectoryCsv, ComponentMajorMatricesAndNestedObjects) {
+  // x stored as 2 components x 3 samples; controls nested in an object.
+  const json traj = {
+      {"phases", json::array({{{"t", {0, 1, 2}},
+                               {"x", {{10, 11, 12}, {20, 21, 22}}},
+                               {"controls", {{"thrust", {5, 6, 7}}}}}})}};
+  std::ostringstream out;
+  ASSERT_EQ(WriteTrajectoryCsv(traj, out), "");
+  EXPECT_EQ(out.str(),
+            "phase,controls.thrust,t,x[0],x[1]\n"
+            "0,5,0,10,20\n"
+            "0,6,1,11,21\n"
+            "0,7,2,12,22\n");
+}
+
+}  // namespace
+}  // namespace vertiplan::api
