@@ -72,7 +72,12 @@ ProblemDetails MakeValidationProblem(const ValidationErrors& errors,
   }
   ProblemDetails p = MakeProblem(code, std::move(detail), std::move(request_id),
                                  std::move(instance));
-  p.errors = errors;
+  if (errors.size() > kMaxProblemErrors) {
+    p.errors.assign(errors.begin(), errors.begin() + kMaxProblemErrors);
+    p.extensions["errors_omitted"] = errors.size() - kMaxProblemErrors;
+  } else {
+    p.errors = errors;
+  }
   return p;
 }
 

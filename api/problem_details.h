@@ -41,6 +41,11 @@ ProblemDetails MakeProblem(std::string_view code, std::string detail,
                            std::string request_id = "",
                            std::string instance = "");
 
+// At most this many entries go into "errors"; the count of the rest is the
+// extension member "errors_omitted", so a hostile body cannot make the
+// answer arbitrarily large.
+inline constexpr std::size_t kMaxProblemErrors = 100;
+
 // A problem for input errors. When every error has the same code, that code
 // (and its status: 413 too_large, 422 infeasible_input, 501 not_implemented,
 // ...) is the problem's; otherwise "invalid_request" (400). errors must not

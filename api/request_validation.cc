@@ -34,6 +34,16 @@ void Add(ValidationErrors* errors, std::string pointer, std::string_view code,
       {std::move(pointer), std::string(code), std::move(message)});
 }
 
+// A client string quoted in a message: at most 64 bytes, cut on a UTF-8
+// boundary so the message stays valid UTF-8.
+std::string Echo(std::string_view s) {
+  constexpr std::size_t kMax = 64;
+  if (s.size() <= kMax) return std::string(s);
+  std::size_t cut = kMax;
+  while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(s.substr(0, cut)) + "...";
+}
+
 bool IdChar(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
          (c >= '0' && c <= '9') || c == '.' || c == '_' || c == ':' || c == '-';
@@ -131,7 +141,7 @@ void CheckSolver(const json& solver, ValidationErrors* errors) {
     } else if (!FromString(it->get_ref<const std::string&>(), &m)) {
       Add(errors, base + "/method", codes::kInvalidValue,
           "must be one of scp | nlp | auto (got \"" +
-              it->get_ref<const std::string&>() + "\")");
+              Echo(it->get_ref<const std::string&>()) + "\")");
     }
   }
   if (auto it = solver.find("max_iterations"); it != solver.end()) {
@@ -259,7 +269,7 @@ void ValidateEnvelope(const json& request, ValidationErrors* errors) {
     for (auto f : kTopLevelFields) known = known || (f == key);
     if (!known) {
       Add(errors, AppendPointer("", key), codes::kUnknownField,
-          "unknown member \"" + key +
+          "unknown member \"" + Echo(key) +
               "\"; the v1 request allows request_id, site_id, vehicle, "
               "mission, solver, priority, deadline, timeout_ms");
     }

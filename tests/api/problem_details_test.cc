@@ -98,6 +98,18 @@ TEST(ApiProblem, ValidationProblemTakesTheCodeAllErrorsShare) {
   EXPECT_EQ(mixed["status"], 400);
 }
 
+TEST(ApiProblem, ErrorListIsCappedAndSaysHowManyWereOmitted) {
+  ValidationErrors many;
+  for (int i = 0; i < 250; ++i) {
+    many.push_back({"/k" + std::to_string(i), "unknown_field", "unknown"});
+  }
+  const json j = MakeValidationProblem(many).ToJson();
+  EXPECT_EQ(j["errors"].size(), kMaxProblemErrors);
+  EXPECT_EQ(j["errors_omitted"], 250 - kMaxProblemErrors);
+  EXPECT_EQ(j["errors"][0]["pointer"], "/k0");
+  EXPECT_NE(j["detail"].get<std::string>().find("250"), std::string::npos);
+}
+
 TEST(ApiProblem, ExtensionsCannotOverrideCoreMembers) {
   ProblemDetails p = MakeProblem(codes::kQueueFull, "full");
   p.extensions = {{"retry_after_s", 2}, {"status", 200}, {"code", "ok"}};

@@ -237,6 +237,22 @@ TEST(ApiValidation, AcceptsValidVariantsThatTheSchemaAcceptsToo) {
   }
 }
 
+TEST(ApiValidation, LongClientStringsAreEchoedShortAndValidUtf8) {
+  json r = BaseRequest();
+  std::string key = "a";  // so byte 64 falls inside a 2-byte character
+  for (int i = 0; i < 100; ++i) key += "\u00e9";
+  r[key] = 1;
+  r["solver"] = {{"method", std::string(5000, 'q')}};
+  ValidationErrors errors;
+  ValidateEnvelope(r, &errors);
+  ASSERT_EQ(errors.size(), 2u);
+  for (const auto& e : errors) {
+    EXPECT_LT(e.message.size(), 300u) << e.message;
+    EXPECT_NO_THROW((void)json(e.message).dump()) << "invalid UTF-8";
+  }
+  EXPECT_EQ(errors[0].pointer, "/" + key);  // the pointer stays exact
+}
+
 TEST(ApiValidation, RequestIdRuleStandsAlone) {
   EXPECT_TRUE(IsValidRequestId("3f2b8c1e-9d4a-4c7b-8e21-0a5f6d7c8b9e"));
   EXPECT_TRUE(IsValidRequestId("job:42.a_b"));
