@@ -18,6 +18,18 @@ enum class PlanStatus {
   kInternal,
 };
 
+// ok: converged and certified.
+constexpr bool IsOk(PlanStatus s) { return s == PlanStatus::kOk; }
+// The response carries a solver iterate (possibly not converged).
+constexpr bool CarriesIterate(PlanStatus s) {
+  return s == PlanStatus::kOk || s == PlanStatus::kNotConverged ||
+         s == PlanStatus::kDeadline;
+}
+// The request was refused before any solve because of the request itself.
+constexpr bool IsRequestError(PlanStatus s) {
+  return s == PlanStatus::kInvalidInput || s == PlanStatus::kNotImplemented;
+}
+
 // The v1 response envelope (proto/json/v1/plan_response.schema.json).
 struct PlanResponse {
   std::string request_id;

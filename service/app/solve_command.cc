@@ -43,6 +43,11 @@ struct SolveArgs {
   std::string csv_path;
 };
 
+// Invalid UTF-8 in a handler's message must not abort the output.
+std::string Dump(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 int ExitCodeFor(const nlohmann::json& response) {
   api::PlanStatus status = api::PlanStatus::kInternal;
   if (!response.contains("status") || !response["status"].is_string() ||
@@ -100,7 +105,7 @@ int Run(const SolveArgs& args) {
           api::codes::kIoError,
           "cannot read request file '" + args.request_path + "': " + why,
           api::GenerateUuidV4());
-      Emit(p.ToJson().dump(2), "", *log);
+      Emit(Dump(p.ToJson()), "", *log);
       return kExitNoInput;
     }
     body.assign(std::istreambuf_iterator<char>(*src),
@@ -135,7 +140,7 @@ int Run(const SolveArgs& args) {
                             (code == kExitInvalid || code == kExitInternal ||
                              code == kExitNotImplemented);
   const nlohmann::json& printed = problem_only ? response["error"] : response;
-  if (!Emit(printed.dump(2), args.out_path, *log)) return kExitCantCreate;
+  if (!Emit(Dump(printed), args.out_path, *log)) return kExitCantCreate;
 
   if (!args.csv_path.empty() && !problem_only) {
     std::ostringstream csv;

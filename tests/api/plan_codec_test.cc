@@ -44,6 +44,18 @@ TEST(ApiCodec, StatusNamesRoundTripAndAreDistinct) {
   EXPECT_FALSE(FromString("succeeded", &s));
 }
 
+TEST(ApiCodec, StatusPredicates) {
+  EXPECT_TRUE(IsOk(PlanStatus::kOk));
+  EXPECT_FALSE(IsOk(PlanStatus::kNotConverged));
+  EXPECT_TRUE(CarriesIterate(PlanStatus::kDeadline));
+  EXPECT_TRUE(CarriesIterate(PlanStatus::kNotConverged));
+  EXPECT_FALSE(CarriesIterate(PlanStatus::kNoSolution));
+  EXPECT_FALSE(CarriesIterate(PlanStatus::kCancelled));
+  EXPECT_TRUE(IsRequestError(PlanStatus::kInvalidInput));
+  EXPECT_TRUE(IsRequestError(PlanStatus::kNotImplemented));
+  EXPECT_FALSE(IsRequestError(PlanStatus::kInternal));
+}
+
 TEST(ApiCodec, DecodesEveryEnvelopeMember) {
   const json j = {
       {"request_id", "req-1"},
