@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -318,7 +319,17 @@ void ValidatePlanRequest(const json& request, ValidationErrors* errors,
     if (!KindChar(c)) return;
   }
   if (const MissionHandler* h = missions.Find(s)) {
-    h->Validate(request, errors);
+    // Transports call this on their own threads: a handler bug must come
+    // back as an error, never as an exception.
+    try {
+      h->Validate(request, errors);
+    } catch (const std::exception& e) {
+      Add(errors, "/mission", codes::kInternal,
+          "validation of mission \"" + s + "\" failed: " + e.what());
+    } catch (...) {
+      Add(errors, "/mission", codes::kInternal,
+          "validation of mission \"" + s + "\" failed");
+    }
     return;
   }
   if (IsDocumentedMissionKind(s)) {

@@ -23,7 +23,9 @@ bool IsValidRequestId(std::string_view id);
 // (unknown_mission_kind listing the known kinds, or not_implemented for a
 // documented kind this build lacks), then the mission's parameters through
 // its MissionHandler::Validate. Mission parameters are checked even when the
-// envelope has errors, so a client sees every violation at once.
+// envelope has errors, so a client sees every violation at once; a handler
+// is called only when mission is an object with a well-formed kind. A
+// handler that throws yields an "internal" error at /mission. Never throws.
 void ValidatePlanRequest(const nlohmann::json& request,
                          ValidationErrors* errors,
                          const MissionCatalog& missions = BuiltinMissions());

@@ -33,9 +33,9 @@ std::string RequestIdOf(const json& request) {
 json InvalidResponse(const ValidationErrors& errors,
                      const std::string& request_id) {
   const ProblemDetails p = MakeValidationProblem(errors, request_id);
-  const PlanStatus status = p.code == codes::kNotImplemented
-                                ? PlanStatus::kNotImplemented
-                                : PlanStatus::kInvalidInput;
+  PlanStatus status = PlanStatus::kInvalidInput;
+  if (p.code == codes::kNotImplemented) status = PlanStatus::kNotImplemented;
+  if (p.code == codes::kInternal) status = PlanStatus::kInternal;
   return EncodePlanResponse(FailureResponse(request_id, status, p.ToJson()));
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "api/request_parsing.h"
+#include "api/request_validation.h"
 #include "api/uuid.h"
 #include "tests/api/mini_json_schema.h"
 #include "tests/api/test_requests.h"
@@ -33,7 +34,7 @@ void ExpectSchemaValid(const json& response) {
 // Test double: what a mission handler might do, driven by the test.
 class FakeHandler final : public MissionHandler {
  public:
-  enum class Mode { kOk, kThrow, kNoPassed, kWrongId };
+  enum class Mode { kOk, kThrow, kThrowInValidate, kNoPassed, kWrongId };
   Mode mode = Mode::kOk;
   mutable int solves = 0;
   mutable PlanRequest seen;
@@ -41,7 +42,9 @@ class FakeHandler final : public MissionHandler {
 
   std::string_view kind() const override { return "fake_kind"; }
   json Describe() const override { return json::object(); }
-  void Validate(const json&, ValidationErrors*) const override {}
+  void Validate(const json&, ValidationErrors*) const override {
+    if (mode == Mode::kThrowInValidate) throw std::logic_error("bad rule");
+  }
   PlanResponse Solve(const PlanRequest& r,
                      const SolveControl& c) const override {
     ++solves;
@@ -175,6 +178,20 @@ TEST(ApiRunPlan, HandlerExceptionBecomesInternal) {
   EXPECT_NE(out["message"].get<std::string>().find("solver exploded"),
             std::string::npos);
   ExpectSchemaValid(out);
+}
+
+TEST(ApiRunPlan, HandlerValidationExceptionBecomesInternalNotAThrow) {
+  FakeHandler h;
+  h.mode = FakeHandler::Mode::kThrowInValidate;
+  ValidationErrors errors;
+  EXPECT_NO_THROW(ValidatePlanRequest(FakeRequest(), &errors, FakeCatalog(&h)));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].pointer, "/mission");
+  EXPECT_EQ(errors[0].code, "internal");
+  const json out = RunPlan(FakeRequest(), {}, FakeCatalog(&h));
+  EXPECT_EQ(out["status"], "internal");
+  EXPECT_EQ(out["error"]["status"], 500);
+  EXPECT_EQ(h.solves, 0);
 }
 
 TEST(ApiRunPlan, MalformedHandlerResultsBecomeInternal) {
