@@ -114,12 +114,18 @@ TEST(ApiRunPlan, BuiltinCatalogFailsEveryDocumentedKindHonestly) {
        {"cruise_descent", "runway_landing", "vtol_takeoff", "vtol_landing"}) {
     json r = testing::BaseRequest();
     r["mission"]["kind"] = kind;
-    const json out = RunPlan(r, {});
     if (BuiltinMissions().Find(kind) != nullptr) {
-      // A handler exists: the kind is looked up, never refused as unknown.
-      EXPECT_NE(out["status"], "not_implemented") << kind;
+      // A handler exists: the kind is looked up, never refused. (No RunPlan
+      // here: that could start a real solve.)
+      ValidationErrors errors;
+      ValidatePlanRequest(r, &errors);
+      for (const auto& e : errors) {
+        EXPECT_NE(e.code, "not_implemented") << kind;
+        EXPECT_NE(e.code, "unknown_mission_kind") << kind;
+      }
       continue;
     }
+    const json out = RunPlan(r, {});
     EXPECT_EQ(out["status"], "not_implemented") << kind;
     EXPECT_EQ(out["certificate"]["passed"], false) << kind;
   }
