@@ -101,10 +101,21 @@ TEST_F(ApiSolveCommand, DocumentedKindWithoutHandlerExits4) {
     }
   }
   if (missing.empty()) {
-    // Every documented kind has a handler: the refusal path is unreachable
-    // in the product, and RunPlan tests cover it with a test catalog.
-    EXPECT_EQ(vertiplan::api::BuiltinMissions().All().size(),
-              vertiplan::api::kDocumentedMissionKinds.size());
+    // Every documented kind has a handler: the executable must look the kind
+    // up rather than refuse it. An invalid priority keeps a solve from
+    // starting.
+    json bad = Request(std::string(vertiplan::api::kDocumentedMissionKinds[0]));
+    bad["priority"] = -1;
+    const auto req = Write("r.json", bad.dump());
+    const CommandRun r = Solve("'" + req.string() + "'");
+    EXPECT_EQ(r.exit_code, 3);
+    const json j = json::parse(r.out);
+    bool priority_reported = false;
+    for (const auto& e : j["errors"]) {
+      EXPECT_NE(e["pointer"], "/mission/kind") << j.dump(2);
+      priority_reported = priority_reported || e["pointer"] == "/priority";
+    }
+    EXPECT_TRUE(priority_reported);
     return;
   }
   const auto req = Write("r.json", Request(missing).dump());
