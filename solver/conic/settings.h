@@ -22,9 +22,24 @@ struct Settings {
   int refinement_steps = 10;
   std::string kkt_backend = "auto";  // name of the LDL' backend
   int verbosity = 0;  // 0 silent, 1 summary, 2 per iteration (stderr)
+  // Fraction of the step to the cone boundary that is taken.
+  double step_fraction = 0.99;
+  // A step shorter than this stops the iteration (insufficient progress).
+  double min_step = 1e-7;
+  // Second-order cones of at least this dimension enter the KKT matrix as a
+  // diagonal plus two extra rows instead of a dense block.
+  int soc_expansion_min_dim = 5;
+  // Refinement stops when the residual is below abs + rel * ||rhs||_inf.
+  double refinement_abs_tol = 1e-12;
+  double refinement_rel_tol = 1e-13;
 
   // Empty when valid; otherwise "Settings.<field> = <value>: <rule>".
   std::string Validate() const;
 };
+
+// True for the names Settings::kkt_backend accepts: "auto" (= "ldl"), "ldl"
+// (our sparse LDL' with sign-aware dynamic regularisation, AMD ordering) and
+// "eigen" (Eigen's SimplicialLDLT with AMD ordering; allocates per factorisation).
+bool IsKnownKktBackend(const std::string& name);
 
 }  // namespace vertiplan::conic

@@ -1,0 +1,103 @@
+#pragma once
+
+#include <Eigen/SparseCholesky>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/conic/cone_set.h"
+#include "solver/conic/problem.h"
+#include "solver/conic/sparse_ldl.h"
+
+namespace vertiplan::conic {
+
+// The quasi-definite KKT matrix
+//   [ P + eps I        Ahat'      ]
+//   [ Ahat       -(H + eps I)     ]     Ahat = [A; G], H = blkdiag(0_p, W'W)
+// with second-order cones of dimension >= expansion_min_dim written as a
+// diagonal plus two extra rows each (so the factor sees O(k) entries), its
+// AMD ordering, symbolic analysis and LDL' factorisation, and solves with
+// iterative refinement against the unregularised matrix.
+//
+// Setup() does all analysis and allocation; the Fill*(), Factor() and
+// Solve() members do not allocate (backend "ldl").
+class KktSystem {
+ public:
+  struct Options {
+    std::string backend = "ldl";  // "ldl" or "eigen"
+    int expansion_min_dim = 5;
+    double static_reg = 1e-8;
+    double dynamic_eps = 1e-13;
+    double dynamic_delta = 2e-7;
+    int refinement_steps = 10;
+    double refinement_abs_tol = 1e-12;
+    double refinement_rel_tol = 1e-13;
+  };
+
+  // P: upper triangle (n x n), Ahat: (p + m) x n with the first p rows the
+  // equalities and the remaining rows in the order of `cones`.
+  // Returns "" or an error message.
+  std::string Setup(const SparseMatrix& P, const SparseMatrix& Ahat, int p,
+                    const ConeSet& cones, const Options& options);
+
+  // Writes the values of P, Ahat (same pattern as at Setup) and the static
+  // regularisation. Call after data updates.
+  void FillData(const SparseMatrix& P, const SparseMatrix& Ahat);
+  // Writes -(H + eps I) for the current scaling of `cones` (identity scaling
+  // gives the matrix used for the initial point). Returns false if a cone
+  // expansion is not representable.
+  bool FillCones(const ConeSet& cones);
+  // Numeric factorisation. Returns false on a non-finite pivot.
+  bool Factor();
+
+  // Solves K [x; z] = [rx; rz] (sizes n and p + m). rhs and sol may alias.
+  // Returns the final refinement residual (inf-norm).
+  double Solve(const double* rx, const double* rz, double* x, double* z);
+
+  int n() const { return n_; }
+  int dim() const { return dim_; }
+  long kkt_nnz() const { return static_cast<long>(rows_.size()); }
+  long factor_nnz() const;
+  int regularised_pivots() const { return regularised_; }
+  const std::string& backend() const { return options_.backend; }
+  // The permuted KKT matrix (upper triangle CSC) and the position of each
+  // original row in it: for tests.
+  SparseMatrix Matrix() const;  // unpermuted, upper, regularised values
+  double Refinements() const { return last_refinements_; }
+
+ private:
+  void MulUnshifted(const double* x, double* y) const;
+
+  Options options_;
+  int n_ = 0, p_ = 0, m_ = 0, dim_ = 0;
+  // Permuted upper-triangular pattern (CSC).
+  std::vector<int> colptr_, rows_;
+  std::vector<double> values_;
+  std::vector<double> shift_;         // signed static regularisation per row
+  std::vector<signed char> signs_;    // expected pivot signs (permuted)
+  std::vector<int> newpos_;           // original index -> permuted index
+  // Value maps into values_.
+  std::vector<int> pmap_, amap_, diag_;
+  std::vector<int> soc_block_start_;  // per SOC: first slot in block_slots_
+  std::vector<int> block_slots_;      // dense blocks: upper triangle, col-wise
+  std::vector<int> soc_expanded_;     // per SOC: index of expansion or -1
+  // Expanded SOC: slots of the v column (rows 1..k-1) and u column (0..k-1)
+  // and their diagonal indices.
+  std::vector<int> exp_vslot_start_, exp_uslot_start_, exp_slots_;
+  std::vector<int> exp_vdiag_, exp_udiag_;
+  int zero_rows_ = 0;
+
+  SparseLdl ldl_;
+  std::unique_ptr<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper,
+                                        Eigen::NaturalOrdering<int>>>
+      eigen_;
+  SparseMatrix eigen_matrix_;
+  bool use_eigen_ = false;
+  int regularised_ = 0;
+  double last_refinements_ = 0;
+  // Work vectors (permuted order).
+  std::vector<double> b_, x_, r_, dx_;
+  Eigen::VectorXd eigen_work_;
+};
+
+}  // namespace vertiplan::conic

@@ -1,0 +1,777 @@
+#include "solver/conic/solver.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "solver/conic/cone_set.h"
+#include "solver/conic/equilibration.h"
+#include "solver/conic/kkt_system.h"
+
+namespace vertiplan::conic {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Vec = Eigen::VectorXd;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+double InfNorm(const Vec& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+
+// y = M x for CSC M (y sized rows, overwritten).
+void MulCsc(const SparseMatrix& M, const Vec& x, Vec* y) {
+  y->setZero();
+  for (int j = 0; j < M.outerSize(); ++j) {
+    const double xj = x[j];
+    for (int k = M.outerIndexPtr()[j]; k < M.outerIndexPtr()[j + 1]; ++k) {
+      (*y)[M.innerIndexPtr()[k]] += M.valuePtr()[k] * xj;
+    }
+  }
+}
+
+// y = M' x for CSC M.
+void MulCscT(const SparseMatrix& M, const Vec& x, Vec* y) {
+  for (int j = 0; j < M.outerSize(); ++j) {
+    double acc = 0.0;
+    for (int k = M.outerIndexPtr()[j]; k < M.outerIndexPtr()[j + 1]; ++k) {
+      acc += M.valuePtr()[k] * x[M.innerIndexPtr()[k]];
+    }
+    (*y)[j] = acc;
+  }
+}
+
+// y = P x with P given by its upper triangle.
+void MulSymUpper(const SparseMatrix& P, const Vec& x, Vec* y) {
+  y->setZero();
+  for (int j = 0; j < P.outerSize(); ++j) {
+    const double xj = x[j];
+    double acc = 0.0;
+    for (int k = P.outerIndexPtr()[j]; k < P.outerIndexPtr()[j + 1]; ++k) {
+      const int i = P.innerIndexPtr()[k];
+      const double v = P.valuePtr()[k];
+      if (i == j) {
+        acc += v * xj;
+      } else if (i < j) {
+        (*y)[i] += v * xj;
+        acc += v * x[i];
+      }
+    }
+    (*y)[j] += acc;
+  }
+}
+
+bool SamePattern(const SparseMatrix& a, const SparseMatrix& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols() ||
+      a.nonZeros() != b.nonZeros() || !a.isCompressed() || !b.isCompressed()) {
+    return false;
+  }
+  return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1,
+                    b.outerIndexPtr()) &&
+         std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(),
+                    b.innerIndexPtr());
+}
+
+}  // namespace
+
+struct Solver::Impl {
+  Settings settings;
+  bool ready = false;
+  int n = 0, p = 0, m = 0, nc = 0;
+  // Original data: user P pattern -> upper-triangle index map; stacked Ahat
+  // with maps from A and G entries.
+  SparseMatrix P_user_pattern, A_user_pattern, G_user_pattern;
+  SparseMatrix P_up, Ahat;  // unscaled
+  std::vector<int> p_map, a_map, g_map;
+  Vec q, bhat;
+  double objective_constant = 0.0;
+  bool has_quadratic = false;
+  double norm_q = 0.0, norm_b = 0.0;
+  // Scaled data.
+  Scaling sc;
+  SparseMatrix Ps, As;
+  Vec qs, bs;
+  bool data_dirty = true;
+
+  ConeSet cones;
+  KktSystem kkt;
+  std::function<bool()> cancel;
+
+  // Iterates (scaled problem) and work vectors.
+  Vec x, z, s;
+  double tau = 1.0, kappa = 1.0;
+  Vec rx, rz, Px, Atz, Ax;
+  Vec x2, z2, x1, z1;
+  Vec dx, dz, ds, dxa, dza, dsa;
+  Vec d_x, d_z, d_s, w1, w2, lam2, Pxi;
+  Vec tmp_n, tmp_c;
+
+  Solution sol;
+  Info info;
+
+  std::string Load(const Problem& pr);
+  void ScaleData();
+  Status Run();
+  bool InitialPoint();
+  // Solves the Newton system for the given right-hand sides; fills dx, dz, ds
+  // and returns (dtau, dkappa).
+  std::pair<double, double> Direction(const Vec& dxr, const Vec& dzr,
+                                      double dtau_r, const Vec& dsr,
+                                      double dkappa_r, double denom,
+                                      Vec* out_x, Vec* out_z, Vec* out_s);
+  double MaxStep(const Vec& dxs, const Vec& dzs, double dt, double dk) const;
+  void Finish(Status st, const char* msg);
+};
+
+std::string Solver::Impl::Load(const Problem& pr) {
+  n = pr.num_variables();
+  p = static_cast<int>(pr.A.rows());
+  m = pr.cones.rows();
+  nc = p + m;
+  objective_constant = pr.objective_constant;
+  q = pr.q;
+  bhat.resize(nc);
+  if (p) bhat.head(p) = pr.b;
+  if (m) bhat.tail(m) = pr.h;
+  // Upper triangle of P, with a map from the user's entries.
+  SparseMatrix Pin = pr.P;
+  if (Pin.rows() == 0) Pin.resize(n, n);
+  Pin.makeCompressed();
+  P_user_pattern = Pin;
+  {
+    std::vector<Eigen::Triplet<double, int>> t;
+    for (int j = 0; j < Pin.outerSize(); ++j) {
+      for (SparseMatrix::InnerIterator it(Pin, j); it; ++it) {
+        if (it.row() <= j) t.emplace_back(it.row(), j, it.value());
+      }
+    }
+    P_up.resize(n, n);
+    P_up.setFromTriplets(t.begin(), t.end());
+    P_up.makeCompressed();
+    p_map.assign(Pin.nonZeros(), -1);
+    for (int j = 0; j < Pin.outerSize(); ++j) {
+      for (int k = Pin.outerIndexPtr()[j]; k < Pin.outerIndexPtr()[j + 1];
+           ++k) {
+        const int i = Pin.innerIndexPtr()[k];
+        if (i > j) continue;
+        // Find (i, j) in P_up.
+        const int* b = P_up.innerIndexPtr() + P_up.outerIndexPtr()[j];
+        const int* e = P_up.innerIndexPtr() + P_up.outerIndexPtr()[j + 1];
+        const int* f = std::lower_bound(b, e, i);
+        p_map[k] = static_cast<int>(f - P_up.innerIndexPtr());
+      }
+    }
+    // Duplicates in the user's P would break the map; Eigen compressed
+    // matrices have none.
+  }
+  has_quadratic = false;
+  for (int k = 0; k < P_up.nonZeros(); ++k) {
+    if (P_up.valuePtr()[k] != 0.0) has_quadratic = true;
+  }
+  SparseMatrix Ain = pr.A, Gin = pr.G;
+  if (Ain.cols() == 0) Ain.resize(0, n);
+  if (Gin.cols() == 0) Gin.resize(0, n);
+  Ain.makeCompressed();
+  Gin.makeCompressed();
+  A_user_pattern = Ain;
+  G_user_pattern = Gin;
+  {
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(Ain.nonZeros() + Gin.nonZeros());
+    for (int j = 0; j < n; ++j) {
+      for (SparseMatrix::InnerIterator it(Ain, j); it; ++it) {
+        t.emplace_back(it.row(), j, it.value());
+      }
+      for (SparseMatrix::InnerIterator it(Gin, j); it; ++it) {
+        t.emplace_back(p + it.row(), j, it.value());
+      }
+    }
+    Ahat.resize(nc, n);
+    Ahat.setFromTriplets(t.begin(), t.end());
+    Ahat.makeCompressed();
+    // Column j of Ahat holds A's column j entries then G's (rows sorted).
+    a_map.assign(Ain.nonZeros(), 0);
+    g_map.assign(Gin.nonZeros(), 0);
+    for (int j = 0; j < n; ++j) {
+      int pos = Ahat.outerIndexPtr()[j];
+      for (int k = Ain.outerIndexPtr()[j]; k < Ain.outerIndexPtr()[j + 1]; ++k)
+        a_map[k] = pos++;
+      for (int k = Gin.outerIndexPtr()[j]; k < Gin.outerIndexPtr()[j + 1]; ++k)
+        g_map[k] = pos++;
+      if (pos != Ahat.outerIndexPtr()[j + 1]) {
+        return "Problem.A/G: duplicate entries are not supported";
+      }
+    }
+  }
+  norm_q = InfNorm(q);
+  norm_b = InfNorm(bhat);
+  return "";
+}
+
+void Solver::Impl::ScaleData() {
+  ScaleMatrices(sc, P_up, Ahat, &Ps, &As);
+  qs = sc.c * sc.d.cwiseProduct(q);
+  bs = sc.e.cwiseProduct(bhat);
+  norm_q = InfNorm(q);
+  norm_b = InfNorm(bhat);
+  has_quadratic = false;
+  for (int k = 0; k < P_up.nonZeros(); ++k) {
+    if (P_up.valuePtr()[k] != 0.0) has_quadratic = true;
+  }
+}
+
+void Solver::Impl::Finish(Status st, const char* msg) {
+  info.status = st;
+  info.message = msg;
+}
+
+std::pair<double, double> Solver::Impl::Direction(
+    const Vec& dxr, const Vec& dzr, double dtau_r, const Vec& dsr,
+    double dkappa_r, double denom, Vec* ox, Vec* oz, Vec* os) {
+  // w1 = W (lambda \ d_s) on the cone rows.
+  if (m) {
+    cones.DivideByLambda(dsr.data() + p, w2.data());
+    cones.MulW(w2.data(), w1.data());
+  }
+  tmp_c = dzr;
+  if (m) tmp_c.tail(m) -= w1.head(m);
+  auto ts = Clock::now();
+  info.kkt_residual = kkt.Solve(dxr.data(), tmp_c.data(), x1.data(), z1.data());
+  info.linear_solve_time_s += Seconds(ts, Clock::now());
+  const double num = dtau_r - dkappa_r / tau - qs.dot(x1) - bs.dot(z1) -
+                     2.0 * Pxi.dot(x1);
+  const double dtau = num / denom;
+  *ox = x1 + dtau * x2;
+  *oz = z1 + dtau * z2;
+  // ds = W (lambda \ d_s - W dz) on the cone rows, 0 on the zero cone.
+  os->head(p).setZero();
+  if (m) {
+    cones.MulW(oz->data() + p, w2.data());
+    cones.DivideByLambda(dsr.data() + p, w1.data() + m);
+    for (int i = 0; i < m; ++i) w1[m + i] -= w2[i];
+    cones.MulW(w1.data() + m, os->data() + p);
+  }
+  const double dkappa = (dkappa_r - kappa * dtau) / tau;
+  return {dtau, dkappa};
+}
+
+double Solver::Impl::MaxStep(const Vec& dxs, const Vec& dzs, double dt,
+                             double dk) const {
+  double a = std::numeric_limits<double>::infinity();
+  if (dt < 0.0) a = std::min(a, -tau / dt);
+  if (dk < 0.0) a = std::min(a, -kappa / dk);
+  if (m) {
+    a = cones.StepLength(s.data() + p, dxs.data() + p, a);
+    a = cones.StepLength(z.data() + p, dzs.data() + p, a);
+  }
+  return a;
+}
+
+bool Solver::Impl::InitialPoint() {
+  cones.SetIdentityScaling();
+  kkt.FillCones(cones);
+  auto tf = Clock::now();
+  if (!kkt.Factor()) return false;
+  info.factor_time_s += Seconds(tf, Clock::now());
+  auto ts = Clock::now();
+  if (has_quadratic) {
+    tmp_c = bs;
+    x1 = -qs;
+    kkt.Solve(x1.data(), tmp_c.data(), x.data(), z.data());
+    s = -z;
+  } else {
+    x1.setZero();
+    kkt.Solve(x1.data(), bs.data(), x.data(), z1.data());
+    s = -z1;
+    tmp_c.setZero();
+    x1 = -qs;
+    kkt.Solve(x1.data(), tmp_c.data(), x2.data(), z.data());
+  }
+  info.linear_solve_time_s += Seconds(ts, Clock::now());
+  if (p) s.head(p).setZero();
+  if (m) {
+    cones.ShiftToInterior(s.data() + p);
+    cones.ShiftToInterior(z.data() + p);
+  }
+  tau = 1.0;
+  kappa = 1.0;
+  return x.allFinite() && z.allFinite() && s.allFinite();
+}
+
+Status Solver::Impl::Run() {
+  const auto t_start = Clock::now();
+  info.iterations = 0;
+  info.factor_time_s = 0.0;
+  info.linear_solve_time_s = 0.0;
+  info.history.clear();
+  if (data_dirty) {
+    ScaleData();
+    kkt.FillData(Ps, As);
+    data_dirty = false;
+  }
+  const Settings& st = settings;
+  auto finish = [&](Status status, const char* msg) {
+    Finish(status, msg);
+    info.solve_time_s = Seconds(t_start, Clock::now());
+    return status;
+  };
+  if (!InitialPoint()) {
+    return finish(Status::kNumericalError,
+                  "numerical error in the initial KKT solve");
+  }
+  const double nu = cones.degree();
+  const double c = sc.c;
+  Status status = Status::kMaxIterations;
+  const char* message = "maximum number of iterations reached";
+  double sigma = 0.0, last_step = 0.0;
+  bool abnormal = false;
+  // Unscaled quantities of the current iterate, filled by evaluate().
+  double pres = 0, dres = 0, cost_p = 0, cost_d = 0, gap_abs = 0, gap_rel = 0;
+  double pinf_ratio = std::numeric_limits<double>::infinity();
+  double dinf_ratio = std::numeric_limits<double>::infinity();
+  double pinf_b = 0, dinf_q = 0;
+
+  auto evaluate = [&]() {
+    MulSymUpper(Ps, x, &Px);
+    MulCscT(As, z, &Atz);
+    MulCsc(As, x, &Ax);
+    rx = -(Px + Atz + qs * tau);
+    rz = -(Ax + s - bs * tau);
+    const double xPx = x.dot(Px);
+    const double qx = qs.dot(x), bz = bs.dot(z);
+    // Unscaled norms.
+    const double nx = (sc.d.cwiseProduct(x)).lpNorm<Eigen::Infinity>() / tau;
+    const double ns =
+        nc ? (s.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
+    const double nz =
+        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / (c * tau)
+           : 0.0;
+    const double rp =
+        nc ? (rz.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
+    const double rd =
+        (rx.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / (c * tau);
+    pres = rp / std::max(1.0, norm_b + nx + ns);
+    dres = rd / std::max(1.0, norm_q + nx + nz);
+    const double xpx_u = xPx / (c * tau * tau);
+    cost_p = qx / (c * tau) + 0.5 * xpx_u;
+    cost_d = -bz / (c * tau) - 0.5 * xpx_u;
+    gap_abs = std::abs(cost_p - cost_d);
+    gap_rel = gap_abs / std::max(1.0, std::min(std::abs(cost_p),
+                                               std::abs(cost_d)));
+    // Certificates, normalised to unit inf-norm (unscaled).
+    pinf_ratio = dinf_ratio = std::numeric_limits<double>::infinity();
+    pinf_b = dinf_q = 0.0;
+    const double zn = nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / c
+                         : 0.0;
+    if (zn > 0.0 && bz < 0.0) {
+      pinf_b = -bz / c / zn;
+      const double atz =
+          (Atz.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / c / zn;
+      pinf_ratio = atz / pinf_b;
+    }
+    const double xn = (sc.d.cwiseProduct(x)).lpNorm<Eigen::Infinity>();
+    if (xn > 0.0 && qx < 0.0) {
+      dinf_q = -qx / c / xn;
+      const double px =
+          (Px.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / c / xn;
+      tmp_c = Ax + s;
+      const double axs =
+          nc ? (tmp_c.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / xn
+             : 0.0;
+      dinf_ratio = std::max(px, axs) / dinf_q;
+    }
+  };
+  auto check = [&](double factor) -> Status {
+    if (pres < st.tol_feas * factor && dres < st.tol_feas * factor &&
+        (gap_abs < st.tol_gap_abs * factor ||
+         gap_rel < st.tol_gap_rel * factor)) {
+      return factor > 1.0 ? Status::kAlmostSolved : Status::kSolved;
+    }
+    if (kappa > tau || factor > 1.0) {
+      if (pinf_ratio <= st.tol_infeas * factor && pinf_b > 0.0) {
+        return Status::kPrimalInfeasible;
+      }
+      if (dinf_ratio <= st.tol_infeas * factor && dinf_q > 0.0) {
+        return Status::kDualInfeasible;
+      }
+    }
+    return Status::kUnsolved;
+  };
+
+  int it = 0;
+  for (;; ++it) {
+    evaluate();
+    const double mu = (s.tail(m).dot(z.tail(m)) + tau * kappa) / (nu + 1.0);
+    if (!std::isfinite(pres) || !std::isfinite(dres) || !std::isfinite(mu)) {
+      status = Status::kNumericalError;
+      message = "non-finite iterate";
+      abnormal = true;
+      break;
+    }
+    IterationRecord rec;
+    rec.iteration = it;
+    rec.primal_objective = cost_p + objective_constant;
+    rec.primal_residual = pres;
+    rec.dual_residual = dres;
+    rec.gap = gap_abs;
+    rec.mu = mu;
+    rec.kappa_over_tau = kappa / tau;
+    rec.sigma = sigma;
+    rec.step = last_step;
+    rec.refinement_steps = static_cast<int>(kkt.Refinements());
+    rec.regularised_pivots = kkt.regularised_pivots();
+    if (info.history.size() < info.history.capacity()) {
+      info.history.push_back(rec);
+    }
+    if (st.verbosity >= 2) {
+      std::fprintf(stderr,
+                   "%3d  pobj %+.6e  pres %.2e  dres %.2e  gap %.2e  mu %.2e  "
+                   "k/t %.2e  step %.3f\n",
+                   it, rec.primal_objective, pres, dres, gap_abs, mu,
+                   kappa / tau, last_step);
+    }
+    const Status term = check(1.0);
+    if (term != Status::kUnsolved) {
+      status = term;
+      message = term == Status::kSolved ? "solved"
+                : term == Status::kPrimalInfeasible
+                    ? "primal infeasible (certificate found)"
+                    : "dual infeasible (certificate found)";
+      break;
+    }
+    if (it >= st.max_iterations) {
+      abnormal = true;
+      break;
+    }
+    if (cancel && cancel()) {
+      status = Status::kCancelled;
+      message = "cancelled by the callback";
+      break;
+    }
+    if (st.time_limit_s > 0.0 &&
+        Seconds(t_start, Clock::now()) > st.time_limit_s) {
+      status = Status::kTimeLimit;
+      message = "time limit reached";
+      abnormal = true;
+      break;
+    }
+    // Scaling and factorisation.
+    if (!cones.UpdateScaling(s.data() + p, z.data() + p) ||
+        !kkt.FillCones(cones)) {
+      status = Status::kNumericalError;
+      message = "iterate left the cone interior";
+      abnormal = true;
+      break;
+    }
+    auto tf = Clock::now();
+    const bool fact_ok = kkt.Factor();
+    info.factor_time_s += Seconds(tf, Clock::now());
+    if (!fact_ok) {
+      status = Status::kNumericalError;
+      message = "KKT factorisation failed";
+      abnormal = true;
+      break;
+    }
+    // Constant direction: K [x2; z2] = [-q; b].
+    auto ts = Clock::now();
+    tmp_n = -qs;
+    kkt.Solve(tmp_n.data(), bs.data(), x2.data(), z2.data());
+    info.linear_solve_time_s += Seconds(ts, Clock::now());
+    Pxi = Px / tau;
+    const double denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) -
+                         Pxi.dot(x) / tau - kappa / tau;
+    const double rtau =
+        -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
+    // Affine direction.
+    d_s.setZero();
+    if (m) {
+      cones.LambdaSquared(lam2.data());
+      d_s.tail(m) = -lam2.head(m);
+    }
+    auto [dtau_a, dkappa_a] =
+        Direction(rx, rz, rtau, d_s, -tau * kappa, denom, &dxa, &dza, &dsa);
+    const double alpha_aff = std::min(1.0, MaxStep(dsa, dza, dtau_a, dkappa_a));
+    sigma = std::clamp(std::pow(1.0 - alpha_aff, 3), 0.0, 1.0);
+    // Combined direction with the Mehrotra correction (damped in the first
+    // iteration, where the start may be badly centred).
+    const double corr = it == 0 ? alpha_aff : 1.0;
+    if (m) {
+      cones.MulWinv(dsa.data() + p, w1.data());
+      cones.MulW(dza.data() + p, w1.data() + m);
+      cones.Product(w1.data(), w1.data() + m, w2.data());
+      for (int i = 0; i < m; ++i) d_s[p + i] = -lam2[i] - corr * w2[i];
+      cones.AddIdentity(d_s.data() + p, sigma * mu);
+    }
+    const double dkappa_r =
+        -tau * kappa - corr * dtau_a * dkappa_a + sigma * mu;
+    d_x = (1.0 - sigma) * rx;
+    d_z = (1.0 - sigma) * rz;
+    auto [dtau, dkappa] = Direction(d_x, d_z, (1.0 - sigma) * rtau, d_s,
+                                    dkappa_r, denom, &dx, &dz, &ds);
+    if (!dx.allFinite() || !dz.allFinite() || !ds.allFinite() ||
+        !std::isfinite(dtau) || !std::isfinite(dkappa)) {
+      status = Status::kNumericalError;
+      message = "non-finite search direction";
+      abnormal = true;
+      break;
+    }
+    const double amax = MaxStep(ds, dz, dtau, dkappa);
+    const double alpha = std::min(1.0, st.step_fraction * amax);
+    if (!(alpha > st.min_step)) {
+      status = Status::kNumericalError;
+      message = "insufficient progress (step too short)";
+      abnormal = true;
+      break;
+    }
+    x += alpha * dx;
+    z += alpha * dz;
+    s += alpha * ds;
+    tau += alpha * dtau;
+    kappa += alpha * dkappa;
+    last_step = alpha;
+    info.iterations = it + 1;
+  }
+  info.iterations = it;
+  if (abnormal) {
+    const Status reduced = check(st.reduced_tol_factor);
+    if (reduced != Status::kUnsolved) {
+      status = reduced;
+      message = reduced == Status::kAlmostSolved
+                    ? "solved to reduced accuracy"
+                : reduced == Status::kPrimalInfeasible
+                    ? "primal infeasible (certificate to reduced accuracy)"
+                    : "dual infeasible (certificate to reduced accuracy)";
+    }
+  }
+
+  // Unscaled solution.
+  info.primal_residual = pres;
+  info.dual_residual = dres;
+  info.gap = gap_abs;
+  info.objective = cost_p + objective_constant;
+  info.dual_objective = cost_d + objective_constant;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (status == Status::kPrimalInfeasible) {
+    tmp_c = z.cwiseProduct(sc.e) / c;
+    const double zn = InfNorm(tmp_c);
+    tmp_c /= zn;
+    sol.y = tmp_c.head(p);
+    sol.z = tmp_c.tail(m);
+    sol.x.setConstant(nan);
+    sol.s.setConstant(nan);
+    info.objective = std::numeric_limits<double>::infinity();
+    info.dual_objective = std::numeric_limits<double>::infinity();
+  } else if (status == Status::kDualInfeasible) {
+    sol.x = sc.d.cwiseProduct(x);
+    const double xn = InfNorm(sol.x);
+    sol.x /= xn;
+    tmp_c = s.cwiseQuotient(sc.e) / xn;
+    sol.s = tmp_c.tail(m);
+    sol.y.setConstant(nan);
+    sol.z.setConstant(nan);
+    info.objective = -std::numeric_limits<double>::infinity();
+    info.dual_objective = -std::numeric_limits<double>::infinity();
+  } else {
+    sol.x = sc.d.cwiseProduct(x) / tau;
+    tmp_c = z.cwiseProduct(sc.e) / (c * tau);
+    sol.y = tmp_c.head(p);
+    sol.z = tmp_c.tail(m);
+    tmp_c = s.cwiseQuotient(sc.e) / tau;
+    sol.s = tmp_c.tail(m);
+  }
+  if (st.verbosity >= 1) {
+    std::fprintf(stderr, "conic: %s after %d iterations, objective %.10g\n",
+                 message, info.iterations, info.objective);
+  }
+  return finish(status, message);
+}
+
+Solver::Solver() : impl_(std::make_unique<Impl>()) {}
+Solver::~Solver() = default;
+
+Status Solver::Setup(const Problem& problem, const Settings& settings) {
+  Impl& im = *impl_;
+  im.ready = false;
+  im.info = Info();
+  im.info.message.reserve(128);
+  auto fail = [&im](const std::string& msg) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = msg;
+    return Status::kInvalidInput;
+  };
+  const auto t0 = Clock::now();
+  std::string err = settings.Validate();
+  if (!err.empty()) return fail(err);
+  err = problem.Validate();
+  if (!err.empty()) return fail(err);
+  im.settings = settings;
+  err = im.Load(problem);
+  if (!err.empty()) return fail(err);
+  im.cones.Init(problem.cones);
+  const auto t1 = Clock::now();
+  if (settings.equilibrate && settings.equilibrate_iterations > 0) {
+    im.sc = ComputeRuiz(im.P_up, im.Ahat, im.q, im.p, im.cones,
+                        settings.equilibrate_iterations);
+  } else {
+    im.sc = IdentityScaling(im.n, im.nc);
+  }
+  im.Ps = im.P_up;
+  im.As = im.Ahat;
+  im.ScaleData();
+  const auto t2 = Clock::now();
+  KktSystem::Options ko;
+  ko.backend = settings.kkt_backend;
+  ko.expansion_min_dim = settings.soc_expansion_min_dim;
+  ko.static_reg = settings.static_regularization;
+  ko.dynamic_eps = settings.dynamic_regularization_eps;
+  ko.dynamic_delta = settings.dynamic_regularization_delta;
+  ko.refinement_steps = settings.refinement_steps;
+  ko.refinement_abs_tol = settings.refinement_abs_tol;
+  ko.refinement_rel_tol = settings.refinement_rel_tol;
+  err = im.kkt.Setup(im.Ps, im.As, im.p, im.cones, ko);
+  if (!err.empty()) return fail(err);
+  im.data_dirty = false;
+  const auto t3 = Clock::now();
+  const int n = im.n, nc = im.nc, m = im.m;
+  for (Vec* v : {&im.x, &im.rx, &im.Px, &im.x2, &im.x1, &im.dx, &im.dxa,
+                 &im.d_x, &im.Pxi, &im.tmp_n}) {
+    v->setZero(n);
+  }
+  for (Vec* v : {&im.z, &im.s, &im.rz, &im.Atz, &im.Ax, &im.z2, &im.z1,
+                 &im.dz, &im.ds, &im.dza, &im.dsa, &im.d_z, &im.d_s,
+                 &im.tmp_c}) {
+    v->setZero(nc);
+  }
+  im.Atz.setZero(n);
+  im.w1.setZero(2 * m);
+  im.w2.setZero(m);
+  im.lam2.setZero(m);
+  im.sol.x.setZero(n);
+  im.sol.y.setZero(im.p);
+  im.sol.z.setZero(m);
+  im.sol.s.setZero(m);
+  im.info.history.reserve(settings.max_iterations + 1);
+  im.info.kkt_dim = im.kkt.dim();
+  im.info.kkt_nnz = im.kkt.kkt_nnz();
+  im.info.factor_nnz = im.kkt.factor_nnz();
+  im.info.kkt_backend = im.kkt.backend();
+  im.info.equilibration_time_s = Seconds(t1, t2);
+  im.info.analysis_time_s = Seconds(t2, t3);
+  im.info.setup_time_s = Seconds(t0, Clock::now());
+  im.info.status = Status::kUnsolved;
+  im.info.message = "set up; Solve() was not called";
+  im.ready = true;
+  return Status::kUnsolved;
+}
+
+Status Solver::Solve() {
+  Impl& im = *impl_;
+  if (!im.ready) {
+    if (im.info.status != Status::kInvalidInput) {
+      im.info.status = Status::kInvalidInput;
+      im.info.message = "Solve() called before a successful Setup()";
+    }
+    return im.info.status;
+  }
+  return im.Run();
+}
+
+Status Solver::UpdateLinearCost(const Eigen::VectorXd& q) {
+  Impl& im = *impl_;
+  if (!im.ready || q.size() != im.n || !q.allFinite()) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = "UpdateLinearCost: q must be finite with size n";
+    return im.info.status;
+  }
+  im.q = q;
+  im.data_dirty = true;
+  return Status::kUnsolved;
+}
+
+Status Solver::UpdateEqualityRhs(const Eigen::VectorXd& b) {
+  Impl& im = *impl_;
+  if (!im.ready || b.size() != im.p || !b.allFinite()) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = "UpdateEqualityRhs: b must be finite with size p";
+    return im.info.status;
+  }
+  im.bhat.head(im.p) = b;
+  im.data_dirty = true;
+  return Status::kUnsolved;
+}
+
+Status Solver::UpdateConeRhs(const Eigen::VectorXd& h) {
+  Impl& im = *impl_;
+  if (!im.ready || h.size() != im.m || !h.allFinite()) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = "UpdateConeRhs: h must be finite with size m";
+    return im.info.status;
+  }
+  im.bhat.tail(im.m) = h;
+  im.data_dirty = true;
+  return Status::kUnsolved;
+}
+
+Status Solver::UpdateMatrices(const SparseMatrix& P, const SparseMatrix& A,
+                              const SparseMatrix& G) {
+  Impl& im = *impl_;
+  auto bad = [&im](const char* msg) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = msg;
+    return Status::kInvalidInput;
+  };
+  if (!im.ready) return bad("UpdateMatrices: Setup() has not succeeded");
+  const bool p_empty = P.rows() == 0 && im.P_user_pattern.nonZeros() == 0;
+  if (!p_empty && !SamePattern(P, im.P_user_pattern)) {
+    return bad("UpdateMatrices: P must have the sparsity pattern given at "
+               "Setup() (compressed)");
+  }
+  const bool a_empty = A.rows() == 0 && im.A_user_pattern.nonZeros() == 0;
+  if (!a_empty && !SamePattern(A, im.A_user_pattern)) {
+    return bad("UpdateMatrices: A must have the sparsity pattern given at "
+               "Setup() (compressed)");
+  }
+  if (!SamePattern(G, im.G_user_pattern)) {
+    return bad("UpdateMatrices: G must have the sparsity pattern given at "
+               "Setup() (compressed)");
+  }
+  for (int k = 0; k < P.nonZeros(); ++k) {
+    if (!std::isfinite(P.valuePtr()[k])) return bad("UpdateMatrices: P not finite");
+  }
+  for (int k = 0; k < A.nonZeros(); ++k) {
+    if (!std::isfinite(A.valuePtr()[k])) return bad("UpdateMatrices: A not finite");
+  }
+  for (int k = 0; k < G.nonZeros(); ++k) {
+    if (!std::isfinite(G.valuePtr()[k])) return bad("UpdateMatrices: G not finite");
+  }
+  if (!p_empty) {
+    for (int k = 0; k < P.nonZeros(); ++k) {
+      if (im.p_map[k] >= 0) im.P_up.valuePtr()[im.p_map[k]] = P.valuePtr()[k];
+    }
+  }
+  if (!a_empty) {
+    for (int k = 0; k < A.nonZeros(); ++k) {
+      im.Ahat.valuePtr()[im.a_map[k]] = A.valuePtr()[k];
+    }
+  }
+  for (int k = 0; k < G.nonZeros(); ++k) {
+    im.Ahat.valuePtr()[im.g_map[k]] = G.valuePtr()[k];
+  }
+  im.data_dirty = true;
+  return Status::kUnsolved;
+}
+
+void Solver::SetCancelCallback(std::function<bool()> should_cancel) {
+  impl_->cancel = std::move(should_cancel);
+}
+
+const Solution& Solver::solution() const { return impl_->sol; }
+const Info& Solver::info() const { return impl_->info; }
+
+}  // namespace vertiplan::conic
