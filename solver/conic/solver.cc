@@ -361,7 +361,10 @@ Status Solver::Impl::Run() {
     const double xpx_u = xPx / (c * tau * tau);
     cost_p = qx / (c * tau) + 0.5 * xpx_u;
     cost_d = -bz / (c * tau) - 0.5 * xpx_u;
-    gap_abs = std::abs(cost_p - cost_d);
+    // The cost difference alone can hide a large s'z behind x'r_d when the
+    // dual residual is small only relative to big norms: use both.
+    const double sz = m ? s.tail(m).dot(z.tail(m)) / (c * tau * tau) : 0.0;
+    gap_abs = std::max(std::abs(cost_p - cost_d), std::abs(sz));
     gap_rel = gap_abs / std::max(1.0, std::min(std::abs(cost_p),
                                                std::abs(cost_d)));
     // Certificates, normalised to unit inf-norm (unscaled).

@@ -1,3 +1,16 @@
+# Conic solver tests. The Ipopt baseline (bench/conic/ipopt_socp.cc) is
+# compiled into the agreement test; Ipopt arrives through vertiplan_solver.
+add_library(conic_test_support STATIC test_support.cc random_problems.cc
+  ${PROJECT_SOURCE_DIR}/bench/conic/ipopt_socp.cc
+  ${PROJECT_SOURCE_DIR}/bench/conic/ocp_problems.cc)
+target_link_libraries(conic_test_support PUBLIC vertiplan_solver)
+
+vertiplan_add_gtest(NAME conic_unit_test
+  SOURCES cone_set_test.cc kkt_system_test.cc
+  LIBS conic_test_support)
 vertiplan_add_gtest(NAME conic_testsets_test
-  SOURCES testsets_test.cc test_support.cc
-  LIBS vertiplan_solver)
+  SOURCES testsets_test.cc
+  LIBS conic_test_support)
+vertiplan_add_gtest(NAME conic_random_test
+  SOURCES random_problems_test.cc
+  LIBS conic_test_support)
