@@ -5,6 +5,8 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/SVD>
+
 namespace vertiplan::conic::bench {
 
 Problem MakeOcpSocp(const OcpSpec& spec) {
@@ -22,6 +24,10 @@ Problem MakeOcpSocp(const OcpSpec& spec) {
       A(i + 1, i) = dt * g(rng);
     }
   }
+  // Non-expansive (||A||_2 <= 1) so the uncontrolled trajectory stays bounded.
+  const double anorm =
+      Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues()(0);
+  if (anorm > 1.0) A /= anorm;
   Eigen::MatrixXd B(nx, nu);
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < nu; ++j) B(i, j) = dt * g(rng);
@@ -44,11 +50,23 @@ Problem MakeOcpSocp(const OcpSpec& spec) {
   Problem pr;
   pr.q = Eigen::VectorXd::Zero(n);
   std::vector<Eigen::Triplet<double, int>> tp, ta, tg;
+  // Bounds |x_{k,i}| <= x_max on the first half of the states, with x_max
+  // from the uncontrolled trajectory (u = 0 is feasible), so only the
+  // tracking cost (reference beyond x_max) makes them active.
+  const int nb = std::max(1, nx / 2);
+  double xmax = 1.0;
+  {
+    Eigen::VectorXd xs = x0;
+    for (int k = 1; k < N; ++k) {
+      xs = A * xs + c;
+      xmax = std::max(xmax, 1.05 * xs.head(nb).cwiseAbs().maxCoeff());
+    }
+  }
   // Cost: sum (x - r)'Q(x - r) + u'R u, reference r_k a slow sinusoid.
   for (int k = 0; k < N; ++k) {
     for (int i = 0; i < nx; ++i) {
       const double qd = (k == N - 1 ? 10.0 : 1.0) * u(rng);
-      const double r = std::sin(0.05 * k + i);
+      const double r = (i < nb ? 1.5 * xmax : 1.0) * std::sin(0.05 * k + i);
       tp.emplace_back(xo[k] + i, xo[k] + i, qd);
       pr.q[xo[k] + i] = -qd * r;
     }
@@ -75,13 +93,10 @@ Problem MakeOcpSocp(const OcpSpec& spec) {
     }
   }
   const int p = row;
-  // Orthant rows: |x_{k,i}| <= x_max for i < nx / 2 (k >= 1), with x_max
-  // loose enough for feasibility yet active along the way.
-  const double xmax = 0.8 * x0.head(std::max(1, nx / 2)).cwiseAbs().maxCoeff() + 0.5;
   std::vector<double> h;
   int grow = 0;
   for (int k = 1; k < N; ++k) {
-    for (int i = 0; i < std::max(1, nx / 2); ++i) {
+    for (int i = 0; i < nb; ++i) {
       tg.emplace_back(grow++, xo[k] + i, 1.0);
       h.push_back(xmax);
       tg.emplace_back(grow++, xo[k] + i, -1.0);

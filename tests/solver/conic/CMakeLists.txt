@@ -14,3 +14,9 @@ vertiplan_add_gtest(NAME conic_testsets_test
 vertiplan_add_gtest(NAME conic_random_test
   SOURCES random_problems_test.cc
   LIBS conic_test_support)
+vertiplan_add_gtest(NAME conic_api_test
+  SOURCES solver_api_test.cc
+  LIBS conic_test_support)
+vertiplan_add_gtest(NAME conic_no_allocation_test
+  SOURCES no_allocation_test.cc
+  LIBS conic_test_support)

@@ -1,0 +1,188 @@
+// The public interface: validation, data updates without a new analysis,
+// cancellation, iteration and time limits, statuses and history.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bench/conic/ocp_problems.h"
+#include "solver/conic/solver.h"
+#include "tests/solver/conic/random_problems.h"
+#include "tests/solver/conic/test_support.h"
+
+namespace vertiplan::conic {
+namespace {
+
+testing::Constructed Small(uint32_t seed = 2) {
+  testing::RandomSpec s;
+  s.seed = seed;
+  return testing::RandomFeasible(s);
+}
+
+TEST(Settings, DefaultsAreValidAndBadFieldsAreNamed) {
+  EXPECT_EQ(Settings().Validate(), "");
+  Settings s;
+  s.tol_feas = -1.0;
+  EXPECT_NE(s.Validate().find("Settings.tol_feas"), std::string::npos);
+  s = Settings();
+  s.max_iterations = 0;
+  EXPECT_NE(s.Validate().find("Settings.max_iterations"), std::string::npos);
+  s = Settings();
+  s.kkt_backend = "qdldl";
+  EXPECT_NE(s.Validate().find("Settings.kkt_backend"), std::string::npos);
+  s = Settings();
+  s.step_fraction = 1.0;
+  EXPECT_NE(s.Validate().find("Settings.step_fraction"), std::string::npos);
+  s = Settings();
+  s.time_limit_s = std::nan("");
+  EXPECT_NE(s.Validate().find("Settings.time_limit_s"), std::string::npos);
+}
+
+TEST(Problem, ValidationNamesTheField) {
+  Problem pr = Small().problem;
+  EXPECT_EQ(pr.Validate(), "");
+  Problem bad = pr;
+  bad.h.resize(bad.h.size() - 1);
+  EXPECT_NE(bad.Validate().find("Problem.h"), std::string::npos);
+  bad = pr;
+  bad.cones.soc.push_back(2);
+  EXPECT_NE(bad.Validate().find("Problem.cones"), std::string::npos);
+  bad = pr;
+  bad.q[0] = std::numeric_limits<double>::infinity();
+  EXPECT_NE(bad.Validate().find("Problem.q"), std::string::npos);
+  Solver solver;
+  EXPECT_EQ(solver.Setup(bad, Settings()), Status::kInvalidInput);
+  EXPECT_NE(solver.info().message.find("Problem.q"), std::string::npos);
+  EXPECT_EQ(solver.Solve(), Status::kInvalidInput);
+}
+
+TEST(Solver, InfoIsFilled) {
+  const auto c = Small();
+  Solver solver;
+  ASSERT_EQ(solver.Setup(c.problem, Settings()), Status::kUnsolved);
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  const Info& in = solver.info();
+  EXPECT_TRUE(IsSolved(in.status));
+  EXPECT_FALSE(IsInfeasible(in.status));
+  EXPECT_GT(in.iterations, 0);
+  EXPECT_EQ(static_cast<int>(in.history.size()), in.iterations + 1);
+  EXPECT_LT(in.primal_residual, 1e-8);
+  EXPECT_LT(in.dual_residual, 1e-8);
+  EXPECT_NEAR(in.objective, in.dual_objective, 1e-6);
+  EXPECT_GT(in.kkt_dim, c.problem.num_variables());
+  EXPECT_GT(in.kkt_nnz, 0);
+  EXPECT_GE(in.factor_nnz, 0);
+  EXPECT_EQ(in.kkt_backend, "ldl");
+  EXPECT_GT(in.solve_time_s, 0.0);
+  EXPECT_GT(in.factor_time_s, 0.0);
+  // The duality measure decreases over the run.
+  EXPECT_LT(in.history.back().mu, 1e-6 * in.history.front().mu);
+}
+
+TEST(Solver, UpdatesMatchAFreshSetup) {
+  auto c = Small(4);
+  Solver solver;
+  ASSERT_EQ(solver.Setup(c.problem, Settings()), Status::kUnsolved);
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  // New data with the same pattern: scaled values, shifted vectors.
+  Problem changed = c.problem;
+  changed.q *= 1.7;
+  changed.h.array() += 0.3;
+  changed.b *= 0.5;
+  changed.P *= 2.0;
+  changed.A *= 1.1;
+  changed.G *= 0.9;
+  ASSERT_EQ(solver.UpdateLinearCost(changed.q), Status::kUnsolved);
+  ASSERT_EQ(solver.UpdateConeRhs(changed.h), Status::kUnsolved);
+  ASSERT_EQ(solver.UpdateEqualityRhs(changed.b), Status::kUnsolved);
+  ASSERT_EQ(solver.UpdateMatrices(changed.P, changed.A, changed.G),
+            Status::kUnsolved)
+      << solver.info().message;
+  const Status st = solver.Solve();
+  Solver fresh;
+  ASSERT_EQ(fresh.Setup(changed, Settings()), Status::kUnsolved);
+  ASSERT_EQ(fresh.Solve(), st);
+  ASSERT_EQ(st, Status::kSolved);
+  EXPECT_NEAR(solver.info().objective, fresh.info().objective,
+              1e-7 * std::max(1.0, std::abs(fresh.info().objective)));
+  const auto rep = testing::CheckOptimality(changed, solver.solution());
+  EXPECT_LT(rep.primal_cone, 1e-7);
+  EXPECT_LT(rep.dual, 1e-7);
+}
+
+TEST(Solver, UpdateWithADifferentPatternIsRefused) {
+  auto c = Small(5);
+  Solver solver;
+  ASSERT_EQ(solver.Setup(c.problem, Settings()), Status::kUnsolved);
+  SparseMatrix G = c.problem.G;
+  G.coeffRef(0, c.problem.num_variables() - 1) += 1.0;  // may add an entry
+  G.coeffRef(1, 0) += 1.0;
+  G.makeCompressed();
+  if (G.nonZeros() != c.problem.G.nonZeros()) {
+    EXPECT_EQ(solver.UpdateMatrices(c.problem.P, c.problem.A, G),
+              Status::kInvalidInput);
+    EXPECT_NE(solver.info().message.find("pattern"), std::string::npos);
+  }
+  Eigen::VectorXd q_short(2);
+  EXPECT_EQ(solver.UpdateLinearCost(q_short), Status::kInvalidInput);
+}
+
+TEST(Solver, CancelCallbackStopsTheIteration) {
+  auto c = Small(6);
+  Solver solver;
+  ASSERT_EQ(solver.Setup(c.problem, Settings()), Status::kUnsolved);
+  int polls = 0;
+  solver.SetCancelCallback([&polls] { return ++polls >= 3; });
+  EXPECT_EQ(solver.Solve(), Status::kCancelled);
+  EXPECT_EQ(polls, 3);
+  EXPECT_EQ(solver.info().iterations, 2);
+  solver.SetCancelCallback(nullptr);
+  EXPECT_EQ(solver.Solve(), Status::kSolved);
+}
+
+TEST(Solver, IterationAndTimeLimits) {
+  auto c = Small(7);
+  Settings s;
+  s.max_iterations = 2;
+  Solver solver;
+  ASSERT_EQ(solver.Setup(c.problem, s), Status::kUnsolved);
+  EXPECT_EQ(solver.Solve(), Status::kMaxIterations);
+  EXPECT_EQ(solver.info().iterations, 2);
+  s = Settings();
+  s.time_limit_s = 1e-12;  // already exceeded when first checked
+  ASSERT_EQ(solver.Setup(c.problem, s), Status::kUnsolved);
+  EXPECT_EQ(solver.Solve(), Status::kTimeLimit);
+}
+
+TEST(Solver, LoosePresetStopsEarlierButNearTheOptimum) {
+  const Problem pr = bench::MakeOcpSocp({40, 6, 3, 3});
+  Settings tight, loose;
+  loose.tol_feas = loose.tol_gap_abs = loose.tol_gap_rel = 1e-5;
+  Solver a, b;
+  ASSERT_EQ(a.Setup(pr, tight), Status::kUnsolved);
+  ASSERT_EQ(b.Setup(pr, loose), Status::kUnsolved);
+  ASSERT_EQ(a.Solve(), Status::kSolved);
+  ASSERT_EQ(b.Solve(), Status::kSolved);
+  EXPECT_LT(b.info().iterations, a.info().iterations);
+  EXPECT_NEAR(a.info().objective, b.info().objective,
+              1e-4 * std::abs(a.info().objective));
+}
+
+TEST(Solver, LpWithoutQuadraticAndWithoutConstraints) {
+  // min (x - 1)^2 with no constraint at all: m = p = 0.
+  Problem pr;
+  pr.P.resize(1, 1);
+  pr.P.insert(0, 0) = 2.0;
+  pr.q = Eigen::VectorXd::Constant(1, -2.0);
+  pr.objective_constant = 1.0;
+  pr.A.resize(0, 1);
+  pr.G.resize(0, 1);
+  Solver solver;
+  ASSERT_EQ(solver.Setup(pr, Settings()), Status::kUnsolved)
+      << solver.info().message;
+  ASSERT_EQ(solver.Solve(), Status::kSolved) << solver.info().message;
+  EXPECT_NEAR(solver.solution().x[0], 1.0, 1e-8);
+  EXPECT_NEAR(solver.info().objective, 0.0, 1e-10);
+}
+
+}  // namespace
+}  // namespace vertiplan::conic
