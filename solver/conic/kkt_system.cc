@@ -194,6 +194,11 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   return "";
 }
 
+void KktSystem::SetStaticRegularization(double eps) {
+  options_.static_reg = eps;
+  for (int i = 0; i < dim_; ++i) shift_[i] = signs_[i] * eps;
+}
+
 void KktSystem::FillData(const SparseMatrix& P, const SparseMatrix& Ahat) {
   const double eps = options_.static_reg;
   for (int s : pmap_) {
@@ -315,8 +320,9 @@ double KktSystem::Solve(const double* rx, const double* rz, double* x,
   };
   x_ = b_;
   solve_in_place(x_);
+  last_rhs_norm_ = InfNorm(b_);
   const double tol =
-      options_.refinement_abs_tol + options_.refinement_rel_tol * InfNorm(b_);
+      options_.refinement_abs_tol + options_.refinement_rel_tol * last_rhs_norm_;
   MulUnshifted(x_.data(), r_.data());
   for (int i = 0; i < dim_; ++i) r_[i] = b_[i] - r_[i];
   double err = InfNorm(r_);

@@ -54,6 +54,13 @@ class KktSystem {
   // Returns the final refinement residual (inf-norm).
   double Solve(const double* rx, const double* rz, double* x, double* z);
 
+  // Changes the static regularisation; call FillData() and FillCones()
+  // afterwards. Does not allocate.
+  void SetStaticRegularization(double eps);
+  double static_regularization() const { return options_.static_reg; }
+  // Inf-norm of the right-hand side of the last Solve().
+  double last_rhs_norm() const { return last_rhs_norm_; }
+
   int n() const { return n_; }
   int dim() const { return dim_; }
   long kkt_nnz() const { return static_cast<long>(rows_.size()); }
@@ -95,6 +102,7 @@ class KktSystem {
   bool use_eigen_ = false;
   int regularised_ = 0;
   double last_refinements_ = 0;
+  double last_rhs_norm_ = 0;
   // Work vectors (permuted order).
   std::vector<double> b_, x_, r_, dx_;
   Eigen::VectorXd eigen_work_;

@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -114,6 +116,7 @@ struct Solver::Impl {
 
   Solution sol;
   Info info;
+  char message_buffer[200] = {};
 
   std::string Load(const Problem& pr);
   void ScaleData();
@@ -310,8 +313,9 @@ Status Solver::Impl::Run() {
   info.factor_time_s = 0.0;
   info.linear_solve_time_s = 0.0;
   info.history.clear();
-  if (data_dirty) {
-    ScaleData();
+  if (data_dirty || kkt.static_regularization() != settings.static_regularization) {
+    if (data_dirty) ScaleData();
+    kkt.SetStaticRegularization(settings.static_regularization);
     kkt.FillData(Ps, As);
     data_dirty = false;
   }
@@ -396,7 +400,7 @@ Status Solver::Impl::Run() {
          gap_rel < st.tol_gap_rel * factor)) {
       return factor > 1.0 ? Status::kAlmostSolved : Status::kSolved;
     }
-    if (kappa > tau || factor > 1.0) {
+    if (kappa > tau) {
       if (pinf_ratio <= st.tol_infeas * factor && pinf_b > 0.0) {
         return Status::kPrimalInfeasible;
       }
@@ -407,6 +411,20 @@ Status Solver::Impl::Run() {
     return Status::kUnsolved;
   };
 
+  double kkt_worst = 0.0;
+  auto note_residual = [&](double err) {
+    const double rel = err / std::max(1.0, kkt.last_rhs_norm());
+    kkt_worst = std::isfinite(rel) ? std::max(kkt_worst, rel)
+                                   : std::numeric_limits<double>::infinity();
+  };
+  auto raise_regularization = [&]() {
+    const double eps = kkt.static_regularization();
+    if (eps >= 1e-6) return false;
+    kkt.SetStaticRegularization(std::max(100.0 * eps, 1e-10));
+    kkt.FillData(Ps, As);
+    kkt.FillCones(cones);
+    return true;
+  };
   int it = 0;
   for (;; ++it) {
     evaluate();
@@ -472,59 +490,84 @@ Status Solver::Impl::Run() {
       abnormal = true;
       break;
     }
-    auto tf = Clock::now();
-    const bool fact_ok = kkt.Factor();
-    info.factor_time_s += Seconds(tf, Clock::now());
-    if (!fact_ok) {
-      status = Status::kNumericalError;
-      message = "KKT factorisation failed";
-      abnormal = true;
+    // Factorise and compute the directions; repeated with a larger static
+    // regularisation when the linear solves are inaccurate.
+    const char* failure = nullptr;
+    double dtau_a = 0, dkappa_a = 0, alpha_aff = 0, dkappa_r = 0;
+    double dtau = 0, dkappa = 0, denom = 0, rtau = 0;
+    for (int attempt = 0;; ++attempt) {
+      auto tf = Clock::now();
+      const bool fact_ok = kkt.Factor();
+      info.factor_time_s += Seconds(tf, Clock::now());
+      if (!fact_ok) {
+        if (raise_regularization()) continue;
+        failure = "KKT factorisation failed";
+        break;
+      }
+      // Constant direction: K [x2; z2] = [-q; b].
+      auto ts = Clock::now();
+      tmp_n = -qs;
+      kkt_worst = 0.0;
+      note_residual(kkt.Solve(tmp_n.data(), bs.data(), x2.data(), z2.data()));
+      info.linear_solve_time_s += Seconds(ts, Clock::now());
+      Pxi = Px / tau;
+      denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) -
+                           Pxi.dot(x) / tau - kappa / tau;
+      rtau =
+          -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
+      // Affine direction.
+      d_s.setZero();
+      if (m) {
+        cones.LambdaSquared(lam2.data());
+        d_s.tail(m) = -lam2.head(m);
+      }
+      std::tie(dtau_a, dkappa_a) =
+          Direction(rx, rz, rtau, d_s, -tau * kappa, denom, &dxa, &dza, &dsa);
+      note_residual(info.kkt_residual);
+      alpha_aff = std::min(1.0, MaxStep(dsa, dza, dtau_a, dkappa_a));
+      sigma = std::clamp(std::pow(1.0 - alpha_aff, 3), 0.0, 1.0);
+      // Combined direction with the Mehrotra correction (damped in the first
+      // iteration, where the start may be badly centred).
+      const double corr = it == 0 ? alpha_aff : 1.0;
+      if (m) {
+        cones.MulWinv(dsa.data() + p, w1.data());
+        cones.MulW(dza.data() + p, w1.data() + m);
+        cones.Product(w1.data(), w1.data() + m, w2.data());
+        for (int i = 0; i < m; ++i) d_s[p + i] = -lam2[i] - corr * w2[i];
+        cones.AddIdentity(d_s.data() + p, sigma * mu);
+      }
+      dkappa_r =
+          -tau * kappa - corr * dtau_a * dkappa_a + sigma * mu;
+      d_x = (1.0 - sigma) * rx;
+      d_z = (1.0 - sigma) * rz;
+      std::tie(dtau, dkappa) = Direction(d_x, d_z, (1.0 - sigma) * rtau, d_s,
+                                         dkappa_r, denom, &dx, &dz, &ds);
+      note_residual(info.kkt_residual);
+      const bool finite = dx.allFinite() && dz.allFinite() && ds.allFinite() &&
+                          std::isfinite(dtau) && std::isfinite(dkappa);
+      // An inaccurate solve (ill-conditioned KKT matrix): retry with a larger
+      // static regularisation before giving up.
+      if (!finite || kkt_worst > 1e-3) {
+        if (raise_regularization()) continue;
+        if (!finite) {
+          failure = "non-finite search direction";
+          break;
+        }
+      }
+      failure = nullptr;
       break;
     }
-    // Constant direction: K [x2; z2] = [-q; b].
-    auto ts = Clock::now();
-    tmp_n = -qs;
-    kkt.Solve(tmp_n.data(), bs.data(), x2.data(), z2.data());
-    info.linear_solve_time_s += Seconds(ts, Clock::now());
-    Pxi = Px / tau;
-    const double denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) -
-                         Pxi.dot(x) / tau - kappa / tau;
-    const double rtau =
-        -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
-    // Affine direction.
-    d_s.setZero();
-    if (m) {
-      cones.LambdaSquared(lam2.data());
-      d_s.tail(m) = -lam2.head(m);
-    }
-    auto [dtau_a, dkappa_a] =
-        Direction(rx, rz, rtau, d_s, -tau * kappa, denom, &dxa, &dza, &dsa);
-    const double alpha_aff = std::min(1.0, MaxStep(dsa, dza, dtau_a, dkappa_a));
-    sigma = std::clamp(std::pow(1.0 - alpha_aff, 3), 0.0, 1.0);
-    // Combined direction with the Mehrotra correction (damped in the first
-    // iteration, where the start may be badly centred).
-    const double corr = it == 0 ? alpha_aff : 1.0;
-    if (m) {
-      cones.MulWinv(dsa.data() + p, w1.data());
-      cones.MulW(dza.data() + p, w1.data() + m);
-      cones.Product(w1.data(), w1.data() + m, w2.data());
-      for (int i = 0; i < m; ++i) d_s[p + i] = -lam2[i] - corr * w2[i];
-      cones.AddIdentity(d_s.data() + p, sigma * mu);
-    }
-    const double dkappa_r =
-        -tau * kappa - corr * dtau_a * dkappa_a + sigma * mu;
-    d_x = (1.0 - sigma) * rx;
-    d_z = (1.0 - sigma) * rz;
-    auto [dtau, dkappa] = Direction(d_x, d_z, (1.0 - sigma) * rtau, d_s,
-                                    dkappa_r, denom, &dx, &dz, &ds);
-    if (!dx.allFinite() || !dz.allFinite() || !ds.allFinite() ||
-        !std::isfinite(dtau) || !std::isfinite(dkappa)) {
+    if (failure) {
       status = Status::kNumericalError;
-      message = "non-finite search direction";
+      message = failure;
       abnormal = true;
       break;
     }
     const double amax = MaxStep(ds, dz, dtau, dkappa);
+    if (std::getenv("CONIC_DEBUG")) {
+      std::fprintf(stderr, "   step: amax %.3e aff %.3e dtau %.2e dkap %.2e tau %.2e kap %.2e s-step %.3e z-step %.3e kkt-res %.2e\n", amax, alpha_aff, dtau, dkappa, tau, kappa,
+                   cones.StepLength(s.data() + p, ds.data() + p, 1e9), cones.StepLength(z.data() + p, dz.data() + p, 1e9), info.kkt_residual);
+    }
     const double alpha = std::min(1.0, st.step_fraction * amax);
     if (!(alpha > st.min_step)) {
       status = Status::kNumericalError;
@@ -545,11 +588,17 @@ Status Solver::Impl::Run() {
     const Status reduced = check(st.reduced_tol_factor);
     if (reduced != Status::kUnsolved) {
       status = reduced;
-      message = reduced == Status::kAlmostSolved
-                    ? "solved to reduced accuracy"
-                : reduced == Status::kPrimalInfeasible
-                    ? "primal infeasible (certificate to reduced accuracy)"
-                    : "dual infeasible (certificate to reduced accuracy)";
+      const char* what =
+          reduced == Status::kAlmostSolved
+              ? "solved to reduced accuracy"
+          : reduced == Status::kPrimalInfeasible
+              ? "primal infeasible (certificate to reduced accuracy)"
+              : "dual infeasible (certificate to reduced accuracy)";
+      // Formatted into a fixed buffer: the message string has reserved
+      // capacity, so this does not allocate.
+      std::snprintf(message_buffer, sizeof(message_buffer), "%s; stopped: %s",
+                    what, message);
+      message = message_buffer;
     }
   }
 
@@ -602,7 +651,7 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   Impl& im = *impl_;
   im.ready = false;
   im.info = Info();
-  im.info.message.reserve(128);
+  im.info.message.reserve(256);
   auto fail = [&im](const std::string& msg) {
     im.info.status = Status::kInvalidInput;
     im.info.message = msg;

@@ -20,3 +20,10 @@ vertiplan_add_gtest(NAME conic_api_test
 vertiplan_add_gtest(NAME conic_no_allocation_test
   SOURCES no_allocation_test.cc
   LIBS conic_test_support)
+vertiplan_add_gtest(NAME conic_ipopt_agreement_test
+  SOURCES ipopt_agreement_test.cc
+  LIBS conic_test_support)
+vertiplan_add_gtest(NAME conic_cbf_test
+  SOURCES cbf_reader_test.cc
+  LIBS conic_test_support
+  LABELS slow)

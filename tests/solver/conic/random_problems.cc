@@ -108,7 +108,7 @@ Constructed RandomFeasible(const RandomSpec& spec, bool degenerate) {
     const double a = 0.5 + u(rng), b = 0.5 + u(rng);
     if (degenerate && r < 0.25) {
       // both zero
-    } else if (r < 0.4) {
+    } else if (r < 0.4 && !spec.avoid_apex) {
       z[off] = a;  // s = 0, z interior
       z.segment(off + 1, k - 1) = 0.3 * a * w;
     } else if (r < 0.7) {

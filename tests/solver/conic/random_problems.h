@@ -15,6 +15,9 @@ struct RandomSpec {
   double p_density = 0.3;  // of the factor B in P = B'B (0: an LP/SOCP)
   double density = 0.4;    // of A and G
   uint32_t seed = 1;
+  // No SOC slack at the cone apex in the constructed optimum (keeps the
+  // smooth NLP form s0^2 >= ||s1||^2 regular for the Ipopt comparison).
+  bool avoid_apex = false;
 };
 
 // Feasible problem with a known primal-dual optimum built from complementary
