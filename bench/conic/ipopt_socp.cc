@@ -233,7 +233,8 @@ class SocpNlp : public Ipopt::TNLP {
       // Hessian of s0^2 - ||s1||^2: 2 (g0 g0' - sum g_k g_k').
       if (values) {
         dense_.assign(sup.size() * sup.size(), 0.0);
-        for (size_t a = 0; a < sup.size(); ++a) pos_[sup[a]] = static_cast<int>(a);
+        for (size_t a = 0; a < sup.size(); ++a)
+          pos_[sup[a]] = static_cast<int>(a);
         for (int k = 0; k < soc_dim_[c]; ++k) {
           const double w = (k == 0 ? 2.0 : -2.0) * lam;
           const int r = soc_off_[c] + k;
@@ -324,12 +325,12 @@ IpoptResult SolveWithIpopt(const Problem& problem,
   }
   const auto t0 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
-  res.solve_time_s = std::chrono::duration<double>(
-                         std::chrono::steady_clock::now() - t0)
-                         .count();
+  res.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
   res.status = StatusName(st);
-  res.ok = st == Ipopt::Solve_Succeeded ||
-           st == Ipopt::Solved_To_Acceptable_Level;
+  res.ok =
+      st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level;
   res.objective = nlp->objective;
   res.x = nlp->x_opt;
   if (Ipopt::IsValid(app->Statistics())) {

@@ -10,8 +10,8 @@ namespace vertiplan::conic::bench {
 // cross-check): each cone block s = h - G x in Q^k becomes the two
 // constraints s_0 >= 0 and s_0^2 - ||s_1||^2 >= 0; exact Hessians.
 struct IpoptResult {
-  bool ok = false;        // Ipopt reported Solve_Succeeded / acceptable
-  std::string status;     // Ipopt's ApplicationReturnStatus name
+  bool ok = false;         // Ipopt reported Solve_Succeeded / acceptable
+  std::string status;      // Ipopt's ApplicationReturnStatus name
   double objective = 0.0;  // incl. the constant
   int iterations = 0;
   double solve_time_s = 0.0;  // wall time of OptimizeTNLP

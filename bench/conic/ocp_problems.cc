@@ -25,8 +25,7 @@ Problem MakeOcpSocp(const OcpSpec& spec) {
     }
   }
   // Non-expansive (||A||_2 <= 1) so the uncontrolled trajectory stays bounded.
-  const double anorm =
-      Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues()(0);
+  const double anorm = Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues()(0);
   if (anorm > 1.0) A /= anorm;
   Eigen::MatrixXd B(nx, nu);
   for (int i = 0; i < nx; ++i) {
@@ -71,7 +70,8 @@ Problem MakeOcpSocp(const OcpSpec& spec) {
       pr.q[xo[k] + i] = -qd * r;
     }
     if (k < N - 1) {
-      for (int j = 0; j < nu; ++j) tp.emplace_back(uo[k] + j, uo[k] + j, 0.1 * u(rng));
+      for (int j = 0; j < nu; ++j)
+        tp.emplace_back(uo[k] + j, uo[k] + j, 0.1 * u(rng));
     }
   }
   // Equalities: x_0 = x0; x_{k+1} - A x_k - B u_k = c.

@@ -14,13 +14,20 @@ namespace {
 enum class Kind { kFree, kPos, kNeg, kZero, kSoc, kRsoc };
 
 bool ParseKind(const std::string& s, Kind* k) {
-  if (s == "F") *k = Kind::kFree;
-  else if (s == "L+") *k = Kind::kPos;
-  else if (s == "L-") *k = Kind::kNeg;
-  else if (s == "L=") *k = Kind::kZero;
-  else if (s == "Q") *k = Kind::kSoc;
-  else if (s == "QR") *k = Kind::kRsoc;
-  else return false;
+  if (s == "F")
+    *k = Kind::kFree;
+  else if (s == "L+")
+    *k = Kind::kPos;
+  else if (s == "L-")
+    *k = Kind::kNeg;
+  else if (s == "L=")
+    *k = Kind::kZero;
+  else if (s == "Q")
+    *k = Kind::kSoc;
+  else if (s == "QR")
+    *k = Kind::kRsoc;
+  else
+    return false;
   return true;
 }
 
@@ -83,7 +90,8 @@ std::string ReadCbf(const std::string& text, CbfFile* out) {
       blocks->push_back({k, dim});
       sum += dim;
     }
-    if (sum != total) return std::string("CBF: cone sizes do not add up in ") + what;
+    if (sum != total)
+      return std::string("CBF: cone sizes do not add up in ") + what;
     return "";
   };
   while (lines.Next(&line)) {
@@ -97,8 +105,10 @@ std::string ReadCbf(const std::string& text, CbfFile* out) {
       if (v < 1 || v > 3) return "CBF: unsupported version " + line;
     } else if (key == "OBJSENSE") {
       if (!lines.Next(&line)) return "CBF: OBJSENSE";
-      if (line == "MAX") out->maximize = true;
-      else if (line != "MIN") return "CBF: OBJSENSE must be MIN or MAX";
+      if (line == "MAX")
+        out->maximize = true;
+      else if (line != "MIN")
+        return "CBF: OBJSENSE must be MIN or MAX";
     } else if (key == "VAR") {
       int k = 0;
       if (!lines.Next(&line)) return "CBF: VAR";

@@ -10,7 +10,8 @@ namespace vertiplan::conic {
 // L=, Q, QR; OBJACOORD, OBJBCOORD, ACOORD, BCOORD) into our form:
 //   CON L=  -> A row;  L+, L-, Q, QR (and the same VAR cones) -> rows of G
 //   (equalities first, then orthant rows, then the SOC blocks in file order;
-//   a rotated cone (r1, r2, rest) becomes ((r1+r2)/sqrt2, (r1-r2)/sqrt2, rest)).
+//   a rotated cone (r1, r2, rest) becomes ((r1+r2)/sqrt2, (r1-r2)/sqrt2,
+//   rest)).
 // OBJSENSE MAX is turned into MIN by negating the objective; `maximize` in the
 // result records it (the reported objective must be negated back).
 // Integer markers (INT) are refused; so are PSD, exponential and power cones.

@@ -121,13 +121,12 @@ class Inflater {
                                           1, 1, 2, 2, 2, 2, 3, 3, 3, 3,
                                           4, 4, 4, 4, 5, 5, 5, 5, 0};
     static const uint16_t kDistBase[30] = {
-        1,   2,   3,   4,   5,   7,    9,    13,   17,   25,
-        33,  49,  65,  97,  129, 193,  257,  385,  513,  769,
+        1,    2,    3,    4,    5,    7,    9,    13,    17,    25,
+        33,   49,   65,   97,   129,  193,  257,  385,   513,   769,
         1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
-    static const uint8_t kDistExtra[30] = {0, 0, 0, 0, 1, 1, 2,  2,  3,  3,
-                                           4, 4, 5, 5, 6, 6, 7,  7,  8,  8,
-                                           9, 9, 10, 10, 11, 11, 12, 12, 13,
-                                           13};
+    static const uint8_t kDistExtra[30] = {
+        0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
+        6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
     while (true) {
       int sym = 0;
       if (!Decode(lencode, &sym)) return "invalid literal/length code";
@@ -298,7 +297,8 @@ std::string ReadMaybeGzippedFile(const std::string& path, std::string* out) {
   if (!f) return "cannot open " + path;
   std::ostringstream ss;
   ss << f.rdbuf();
-  const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
+  const bool gz =
+      path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
   if (!gz) {
     *out = ss.str();
     return "";

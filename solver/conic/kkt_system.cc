@@ -180,8 +180,9 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     std::copy(colptr_.begin(), colptr_.end(), eigen_matrix_.outerIndexPtr());
     std::copy(rows_.begin(), rows_.end(), eigen_matrix_.innerIndexPtr());
     std::fill(eigen_matrix_.valuePtr(), eigen_matrix_.valuePtr() + nnz, 1.0);
-    eigen_ = std::make_unique<Eigen::SimplicialLDLT<
-        SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>>>();
+    eigen_ =
+        std::make_unique<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper,
+                                               Eigen::NaturalOrdering<int>>>();
     eigen_->analyzePattern(eigen_matrix_);
     eigen_work_.resize(dim_);
   } else if (!ldl_.Analyze(dim_, colptr_.data(), rows_.data())) {
@@ -267,7 +268,8 @@ bool KktSystem::Factor() {
     std::copy(values_.begin(), values_.end(), eigen_matrix_.valuePtr());
     eigen_->factorize(eigen_matrix_);
     regularised_ = 0;
-    return eigen_->info() == Eigen::Success;
+    eigen_factorized_ = eigen_->info() == Eigen::Success;
+    return eigen_factorized_;
   }
   regularised_ = ldl_.Factor(values_.data(), signs_.data(),
                              options_.dynamic_eps, options_.dynamic_delta);
@@ -276,10 +278,11 @@ bool KktSystem::Factor() {
 
 long KktSystem::factor_nnz() const {
   if (use_eigen_) {
-    return eigen_ ? static_cast<long>(
-                        eigen_->matrixL().nestedExpression().nonZeros()) -
-                        dim_
-                  : 0;
+    return eigen_factorized_
+               ? static_cast<long>(
+                     eigen_->matrixL().nestedExpression().nonZeros()) -
+                     dim_
+               : 0;
   }
   return ldl_.factor_nnz();
 }
@@ -321,8 +324,8 @@ double KktSystem::Solve(const double* rx, const double* rz, double* x,
   x_ = b_;
   solve_in_place(x_);
   last_rhs_norm_ = InfNorm(b_);
-  const double tol =
-      options_.refinement_abs_tol + options_.refinement_rel_tol * last_rhs_norm_;
+  const double tol = options_.refinement_abs_tol +
+                     options_.refinement_rel_tol * last_rhs_norm_;
   MulUnshifted(x_.data(), r_.data());
   for (int i = 0; i < dim_; ++i) r_[i] = b_[i] - r_[i];
   double err = InfNorm(r_);

@@ -67,9 +67,10 @@ class KktSystem {
   long factor_nnz() const;
   int regularised_pivots() const { return regularised_; }
   const std::string& backend() const { return options_.backend; }
-  // The permuted KKT matrix (upper triangle CSC) and the position of each
-  // original row in it: for tests.
-  SparseMatrix Matrix() const;  // unpermuted, upper, regularised values
+  // The stored matrix in the original order (upper triangle, values incl.
+  // the static regularisation): for tests.
+  SparseMatrix Matrix() const;
+  // Refinement steps taken by the last Solve().
   double Refinements() const { return last_refinements_; }
 
  private:
@@ -80,9 +81,9 @@ class KktSystem {
   // Permuted upper-triangular pattern (CSC).
   std::vector<int> colptr_, rows_;
   std::vector<double> values_;
-  std::vector<double> shift_;         // signed static regularisation per row
-  std::vector<signed char> signs_;    // expected pivot signs (permuted)
-  std::vector<int> newpos_;           // original index -> permuted index
+  std::vector<double> shift_;       // signed static regularisation per row
+  std::vector<signed char> signs_;  // expected pivot signs (permuted)
+  std::vector<int> newpos_;         // original index -> permuted index
   // Value maps into values_.
   std::vector<int> pmap_, amap_, diag_;
   std::vector<int> soc_block_start_;  // per SOC: first slot in block_slots_
@@ -100,6 +101,7 @@ class KktSystem {
       eigen_;
   SparseMatrix eigen_matrix_;
   bool use_eigen_ = false;
+  bool eigen_factorized_ = false;
   int regularised_ = 0;
   double last_refinements_ = 0;
   double last_rhs_norm_ = 0;

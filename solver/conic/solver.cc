@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <tuple>
 #include <utility>
@@ -25,7 +24,9 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-double InfNorm(const Vec& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+double InfNorm(const Vec& v) {
+  return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
+}
 
 // y = M x for CSC M (y sized rows, overwritten).
 void MulCsc(const SparseMatrix& M, const Vec& x, Vec* y) {
@@ -126,8 +127,8 @@ struct Solver::Impl {
   // and returns (dtau, dkappa).
   std::pair<double, double> Direction(const Vec& dxr, const Vec& dzr,
                                       double dtau_r, const Vec& dsr,
-                                      double dkappa_r, double denom,
-                                      Vec* out_x, Vec* out_z, Vec* out_s);
+                                      double dkappa_r, double denom, Vec* out_x,
+                                      Vec* out_z, Vec* out_s);
   double MaxStep(const Vec& dxs, const Vec& dzs, double dt, double dk) const;
   void Finish(Status st, const char* msg);
 };
@@ -234,9 +235,11 @@ void Solver::Impl::Finish(Status st, const char* msg) {
   info.message = msg;
 }
 
-std::pair<double, double> Solver::Impl::Direction(
-    const Vec& dxr, const Vec& dzr, double dtau_r, const Vec& dsr,
-    double dkappa_r, double denom, Vec* ox, Vec* oz, Vec* os) {
+std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
+                                                  const Vec& dzr, double dtau_r,
+                                                  const Vec& dsr,
+                                                  double dkappa_r, double denom,
+                                                  Vec* ox, Vec* oz, Vec* os) {
   // w1 = W (lambda \ d_s) on the cone rows.
   if (m) {
     cones.DivideByLambda(dsr.data() + p, w2.data());
@@ -247,8 +250,8 @@ std::pair<double, double> Solver::Impl::Direction(
   auto ts = Clock::now();
   info.kkt_residual = kkt.Solve(dxr.data(), tmp_c.data(), x1.data(), z1.data());
   info.linear_solve_time_s += Seconds(ts, Clock::now());
-  const double num = dtau_r - dkappa_r / tau - qs.dot(x1) - bs.dot(z1) -
-                     2.0 * Pxi.dot(x1);
+  const double num =
+      dtau_r - dkappa_r / tau - qs.dot(x1) - bs.dot(z1) - 2.0 * Pxi.dot(x1);
   const double dtau = num / denom;
   *ox = x1 + dtau * x2;
   *oz = z1 + dtau * z2;
@@ -313,7 +316,8 @@ Status Solver::Impl::Run() {
   info.factor_time_s = 0.0;
   info.linear_solve_time_s = 0.0;
   info.history.clear();
-  if (data_dirty || kkt.static_regularization() != settings.static_regularization) {
+  if (data_dirty ||
+      kkt.static_regularization() != settings.static_regularization) {
     if (data_dirty) ScaleData();
     kkt.SetStaticRegularization(settings.static_regularization);
     kkt.FillData(Ps, As);
@@ -354,8 +358,7 @@ Status Solver::Impl::Run() {
     const double ns =
         nc ? (s.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
     const double nz =
-        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / (c * tau)
-           : 0.0;
+        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / (c * tau) : 0.0;
     const double rp =
         nc ? (rz.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
     const double rd =
@@ -369,13 +372,13 @@ Status Solver::Impl::Run() {
     // dual residual is small only relative to big norms: use both.
     const double sz = m ? s.tail(m).dot(z.tail(m)) / (c * tau * tau) : 0.0;
     gap_abs = std::max(std::abs(cost_p - cost_d), std::abs(sz));
-    gap_rel = gap_abs / std::max(1.0, std::min(std::abs(cost_p),
-                                               std::abs(cost_d)));
+    gap_rel =
+        gap_abs / std::max(1.0, std::min(std::abs(cost_p), std::abs(cost_d)));
     // Certificates, normalised to unit inf-norm (unscaled).
     pinf_ratio = dinf_ratio = std::numeric_limits<double>::infinity();
     pinf_b = dinf_q = 0.0;
-    const double zn = nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / c
-                         : 0.0;
+    const double zn =
+        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / c : 0.0;
     if (zn > 0.0 && bz < 0.0) {
       pinf_b = -bz / c / zn;
       const double atz =
@@ -389,8 +392,7 @@ Status Solver::Impl::Run() {
           (Px.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / c / xn;
       tmp_c = Ax + s;
       const double axs =
-          nc ? (tmp_c.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / xn
-             : 0.0;
+          nc ? (tmp_c.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / xn : 0.0;
       dinf_ratio = std::max(px, axs) / dinf_q;
     }
   };
@@ -511,10 +513,9 @@ Status Solver::Impl::Run() {
       note_residual(kkt.Solve(tmp_n.data(), bs.data(), x2.data(), z2.data()));
       info.linear_solve_time_s += Seconds(ts, Clock::now());
       Pxi = Px / tau;
-      denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) -
-                           Pxi.dot(x) / tau - kappa / tau;
-      rtau =
-          -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
+      denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) - Pxi.dot(x) / tau -
+              kappa / tau;
+      rtau = -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
       // Affine direction.
       d_s.setZero();
       if (m) {
@@ -536,8 +537,7 @@ Status Solver::Impl::Run() {
         for (int i = 0; i < m; ++i) d_s[p + i] = -lam2[i] - corr * w2[i];
         cones.AddIdentity(d_s.data() + p, sigma * mu);
       }
-      dkappa_r =
-          -tau * kappa - corr * dtau_a * dkappa_a + sigma * mu;
+      dkappa_r = -tau * kappa - corr * dtau_a * dkappa_a + sigma * mu;
       d_x = (1.0 - sigma) * rx;
       d_z = (1.0 - sigma) * rz;
       std::tie(dtau, dkappa) = Direction(d_x, d_z, (1.0 - sigma) * rtau, d_s,
@@ -564,10 +564,6 @@ Status Solver::Impl::Run() {
       break;
     }
     const double amax = MaxStep(ds, dz, dtau, dkappa);
-    if (std::getenv("CONIC_DEBUG")) {
-      std::fprintf(stderr, "   step: amax %.3e aff %.3e dtau %.2e dkap %.2e tau %.2e kap %.2e s-step %.3e z-step %.3e kkt-res %.2e\n", amax, alpha_aff, dtau, dkappa, tau, kappa,
-                   cones.StepLength(s.data() + p, ds.data() + p, 1e9), cones.StepLength(z.data() + p, dz.data() + p, 1e9), info.kkt_residual);
-    }
     const double alpha = std::min(1.0, st.step_fraction * amax);
     if (!(alpha > st.min_step)) {
       status = Status::kNumericalError;
@@ -589,8 +585,7 @@ Status Solver::Impl::Run() {
     if (reduced != Status::kUnsolved) {
       status = reduced;
       const char* what =
-          reduced == Status::kAlmostSolved
-              ? "solved to reduced accuracy"
+          reduced == Status::kAlmostSolved ? "solved to reduced accuracy"
           : reduced == Status::kPrimalInfeasible
               ? "primal infeasible (certificate to reduced accuracy)"
               : "dual infeasible (certificate to reduced accuracy)";
@@ -603,6 +598,7 @@ Status Solver::Impl::Run() {
   }
 
   // Unscaled solution.
+  info.factor_nnz = kkt.factor_nnz();
   info.primal_residual = pres;
   info.dual_residual = dres;
   info.gap = gap_abs;
@@ -695,9 +691,8 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
                  &im.d_x, &im.Pxi, &im.tmp_n}) {
     v->setZero(n);
   }
-  for (Vec* v : {&im.z, &im.s, &im.rz, &im.Atz, &im.Ax, &im.z2, &im.z1,
-                 &im.dz, &im.ds, &im.dza, &im.dsa, &im.d_z, &im.d_s,
-                 &im.tmp_c}) {
+  for (Vec* v : {&im.z, &im.s, &im.rz, &im.Atz, &im.Ax, &im.z2, &im.z1, &im.dz,
+                 &im.ds, &im.dza, &im.dsa, &im.d_z, &im.d_s, &im.tmp_c}) {
     v->setZero(nc);
   }
   im.Atz.setZero(n);
@@ -781,26 +776,32 @@ Status Solver::UpdateMatrices(const SparseMatrix& P, const SparseMatrix& A,
   if (!im.ready) return bad("UpdateMatrices: Setup() has not succeeded");
   const bool p_empty = P.rows() == 0 && im.P_user_pattern.nonZeros() == 0;
   if (!p_empty && !SamePattern(P, im.P_user_pattern)) {
-    return bad("UpdateMatrices: P must have the sparsity pattern given at "
-               "Setup() (compressed)");
+    return bad(
+        "UpdateMatrices: P must have the sparsity pattern given at "
+        "Setup() (compressed)");
   }
   const bool a_empty = A.rows() == 0 && im.A_user_pattern.nonZeros() == 0;
   if (!a_empty && !SamePattern(A, im.A_user_pattern)) {
-    return bad("UpdateMatrices: A must have the sparsity pattern given at "
-               "Setup() (compressed)");
+    return bad(
+        "UpdateMatrices: A must have the sparsity pattern given at "
+        "Setup() (compressed)");
   }
   if (!SamePattern(G, im.G_user_pattern)) {
-    return bad("UpdateMatrices: G must have the sparsity pattern given at "
-               "Setup() (compressed)");
+    return bad(
+        "UpdateMatrices: G must have the sparsity pattern given at "
+        "Setup() (compressed)");
   }
   for (int k = 0; k < P.nonZeros(); ++k) {
-    if (!std::isfinite(P.valuePtr()[k])) return bad("UpdateMatrices: P not finite");
+    if (!std::isfinite(P.valuePtr()[k]))
+      return bad("UpdateMatrices: P not finite");
   }
   for (int k = 0; k < A.nonZeros(); ++k) {
-    if (!std::isfinite(A.valuePtr()[k])) return bad("UpdateMatrices: A not finite");
+    if (!std::isfinite(A.valuePtr()[k]))
+      return bad("UpdateMatrices: A not finite");
   }
   for (int k = 0; k < G.nonZeros(); ++k) {
-    if (!std::isfinite(G.valuePtr()[k])) return bad("UpdateMatrices: G not finite");
+    if (!std::isfinite(G.valuePtr()[k]))
+      return bad("UpdateMatrices: G not finite");
   }
   if (!p_empty) {
     for (int k = 0; k < P.nonZeros(); ++k) {

@@ -25,10 +25,10 @@ TEST(Gzip, StoredBlockWithKnownCrc) {
                                  0xff, 'h',  'e',  'l',  'l',  'o',  0x86,
                                  0xa6, 0x10, 0x36, 5,    0,    0,    0};
   std::string out;
-  EXPECT_EQ(Gunzip(std::string(reinterpret_cast<const char*>(bytes),
-                               sizeof(bytes)),
-                   &out),
-            "");
+  EXPECT_EQ(
+      Gunzip(std::string(reinterpret_cast<const char*>(bytes), sizeof(bytes)),
+             &out),
+      "");
   EXPECT_EQ(out, "hello");
   std::string corrupt(reinterpret_cast<const char*>(bytes), sizeof(bytes));
   corrupt[20] ^= 1;  // CRC byte
@@ -131,21 +131,17 @@ TEST_P(Cblib, SolvesToTheReferenceObjective) {
 // the tabulated instances in the last digits, so they are checked at 1e-5.
 INSTANTIATE_TEST_SUITE_P(
     Instances, Cblib,
-    ::testing::Values(CblibCase{"sambal.cbf.gz", 3.968220361763031, 1e-6},
-                      CblibCase{"nql30.cbf.gz", -0.9460240520770835, 1e-5},
-                      CblibCase{"qssp30.cbf.gz", -6.496658826903118, 1e-5},
-                      // Badly scaled, one 2474-dim cone: our KKT solves lose
-                      // accuracy near the end (documented in docs/conic.md).
-                      CblibCase{"sched_50_50_orig.cbf.gz", 26673.00176078967,
-                                2e-6, true},
-                      CblibCase{"sched_50_50_scaled.cbf.gz",
-                                7.852038439653469, 1e-6},
-                      CblibCase{"chainsing_1000_1.cbf.gz", 30.18015748754364,
-                                1e-6},
-                      CblibCase{"chainsing_1000_2.cbf.gz", 30.18015799426896,
-                                1e-6},
-                      CblibCase{"chainsing_1000_3.cbf.gz", 30.18015678280022,
-                                1e-6}),
+    ::testing::Values(
+        CblibCase{"sambal.cbf.gz", 3.968220361763031, 1e-6},
+        CblibCase{"nql30.cbf.gz", -0.9460240520770835, 1e-5},
+        CblibCase{"qssp30.cbf.gz", -6.496658826903118, 1e-5},
+        // Badly scaled, one 2474-dim cone: our KKT solves lose
+        // accuracy near the end (documented in docs/conic.md).
+        CblibCase{"sched_50_50_orig.cbf.gz", 26673.00176078967, 2e-6, true},
+        CblibCase{"sched_50_50_scaled.cbf.gz", 7.852038439653469, 1e-6},
+        CblibCase{"chainsing_1000_1.cbf.gz", 30.18015748754364, 1e-6},
+        CblibCase{"chainsing_1000_2.cbf.gz", 30.18015799426896, 1e-6},
+        CblibCase{"chainsing_1000_3.cbf.gz", 30.18015678280022, 1e-6}),
     [](const ::testing::TestParamInfo<CblibCase>& i) {
       std::string s = i.param.file;
       s = s.substr(0, s.find('.'));

@@ -59,25 +59,27 @@ class FileSocp : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FileSocp, ObjectiveAgreesWithIpopt) {
   ProblemFile f;
-  ASSERT_EQ(ReadQpsocFile(std::string(VERTIPLAN_TEST_DATA_DIR) +
-                              "/testsets/" + GetParam(),
-                          &f),
-            "");
+  ASSERT_EQ(
+      ReadQpsocFile(
+          std::string(VERTIPLAN_TEST_DATA_DIR) + "/testsets/" + GetParam(), &f),
+      "");
   Agree(f.problem, 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Files, FileSocp,
-    ::testing::Values("socp_unit/qoco_cvxpy_socp_1.txt",
-                      "socp_unit/qoco_cvxpy_socp_3ax0.txt",
-                      "cblib/sambal.qpsoc.txt", "ocp_generated/pdg_N20.txt"),
-    [](const ::testing::TestParamInfo<std::string>& i) {
-      std::string s = std::filesystem::path(i.param).stem().string();
-      for (char& c : s) {
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      }
-      return s;
-    });
+INSTANTIATE_TEST_SUITE_P(Files, FileSocp,
+                         ::testing::Values("socp_unit/qoco_cvxpy_socp_1.txt",
+                                           "socp_unit/qoco_cvxpy_socp_3ax0.txt",
+                                           "cblib/sambal.qpsoc.txt",
+                                           "ocp_generated/pdg_N20.txt"),
+                         [](const ::testing::TestParamInfo<std::string>& i) {
+                           std::string s =
+                               std::filesystem::path(i.param).stem().string();
+                           for (char& c : s) {
+                             if (!std::isalnum(static_cast<unsigned char>(c)))
+                               c = '_';
+                           }
+                           return s;
+                         });
 
 }  // namespace
 }  // namespace vertiplan::conic

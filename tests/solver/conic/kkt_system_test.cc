@@ -99,7 +99,8 @@ TEST_P(KktTest, AssemblyMatchesDefinitionAndSolvesAccurately) {
   const int N = kkt.dim(), r = N - (n + nc);
   for (int i = 0; i < n; ++i) Kfull(i, i) -= opt.static_reg;
   for (int i = n; i < N; ++i) Kfull(i, i) += opt.static_reg;
-  for (int e = 0; e < 2; ++e) Kfull(n + nc + 2 * e + 1, n + nc + 2 * e + 1) -= 2 * opt.static_reg;
+  for (int e = 0; e < 2; ++e)
+    Kfull(n + nc + 2 * e + 1, n + nc + 2 * e + 1) -= 2 * opt.static_reg;
   const Mat K11 = Kfull.topLeftCorner(n + nc, n + nc);
   const Mat K12 = Kfull.topRightCorner(n + nc, r);
   const Mat K22 = Kfull.bottomRightCorner(r, r);

@@ -230,7 +230,8 @@ Constructed BadlyScaled(const Constructed& c, double decades, uint32_t seed) {
   const Problem& pr = c.problem;
   const int n = pr.num_variables();
   Vec D = Vec::NullaryExpr(n, [&]() { return std::pow(10.0, u(rng)); });
-  Vec Ra = Vec::NullaryExpr(pr.A.rows(), [&]() { return std::pow(10.0, u(rng)); });
+  Vec Ra =
+      Vec::NullaryExpr(pr.A.rows(), [&]() { return std::pow(10.0, u(rng)); });
   Vec Rg(pr.G.rows());
   for (int i = 0; i < pr.cones.nonnegative; ++i) Rg[i] = std::pow(10.0, u(rng));
   int off = pr.cones.nonnegative;

@@ -71,8 +71,7 @@ TEST_P(Seeds, PrimalInfeasibleWithCertificate) {
   const Problem pr = testing::RandomPrimalInfeasible(Spec(GetParam(), true));
   Solver solver;
   ASSERT_EQ(solver.Setup(pr, Settings()), Status::kUnsolved);
-  ASSERT_EQ(solver.Solve(), Status::kPrimalInfeasible)
-      << solver.info().message;
+  ASSERT_EQ(solver.Solve(), Status::kPrimalInfeasible) << solver.info().message;
   EXPECT_EQ(testing::CheckPrimalCertificate(pr, solver.solution(), 1e-6), "");
 }
 

@@ -1,0 +1,158 @@
+// Median solve times of our conic solver and of Ipopt (smooth NLP form) on
+// the same problems in the same run, printed as a markdown table.
+//
+//   build/test/bench/conic/conic_bench [--reps N] [--ipopt-reps N]
+//                                      [--no-ipopt] [--filter SUBSTRING]
+//
+// Times are per-thread CPU time (the benchmark machine is shared, so wall
+// time is noisier; both solvers are single-threaded). Ours: Solve() after one
+// Setup() (the SCP usage: analysis once, then solves). Ipopt: OptimizeTNLP.
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bench/conic/ipopt_socp.h"
+#include "bench/conic/ocp_problems.h"
+#include "solver/conic/cbf_reader.h"
+#include "solver/conic/qpsoc_reader.h"
+#include "solver/conic/solver.h"
+
+namespace {
+
+using namespace vertiplan::conic;
+
+double CpuNow() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Case {
+  std::string name;
+  std::string group;
+  Problem problem;
+};
+
+struct Options {
+  int reps = 51;
+  int ipopt_reps = 3;
+  bool ipopt = true;
+  std::string filter;
+};
+
+void Run(const Case& c, const Options& o) {
+  Solver solver;
+  Settings settings;
+  if (solver.Setup(c.problem, settings) != Status::kUnsolved) {
+    std::printf("| %s | %s | setup failed: %s |\n", c.group.c_str(),
+                c.name.c_str(), solver.info().message.c_str());
+    return;
+  }
+  std::vector<double> t;
+  for (int r = 0; r < o.reps; ++r) {
+    const double t0 = CpuNow();
+    solver.Solve();
+    t.push_back(CpuNow() - t0);
+  }
+  const Info& in = solver.info();
+  const double ours = Median(t);
+  std::string ip_time = "-", ip_obj = "-", ratio = "-", ip_it = "-";
+  if (o.ipopt) {
+    std::vector<double> ti;
+    bench::IpoptResult res;
+    for (int r = 0; r < o.ipopt_reps; ++r) {
+      const double t0 = CpuNow();
+      res = bench::SolveWithIpopt(c.problem);
+      ti.push_back(CpuNow() - t0);
+    }
+    const double ipt = Median(ti);
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.3f", ipt * 1e3);
+    ip_time = buf;
+    std::snprintf(buf, sizeof(buf), "%.10g%s", res.objective,
+                  res.ok ? "" : " (!)");
+    ip_obj = buf;
+    std::snprintf(buf, sizeof(buf), "%d", res.iterations);
+    ip_it = buf;
+    std::snprintf(buf, sizeof(buf), "%.0fx", ipt / ours);
+    ratio = buf;
+  }
+  std::printf(
+      "| %s | %s | %d | %d | %s | %d | %.10g | %.3f | %s | %s | %s | %s |\n",
+      c.group.c_str(), c.name.c_str(), c.problem.num_variables(), in.kkt_dim,
+      std::string(ToString(in.status)).c_str(), in.iterations, in.objective,
+      ours * 1e3, ip_it.c_str(), ip_obj.c_str(), ip_time.c_str(),
+      ratio.c_str());
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) {
+      o.reps = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--ipopt-reps") && i + 1 < argc) {
+      o.ipopt_reps = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--no-ipopt")) {
+      o.ipopt = false;
+    } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
+      o.filter = argv[++i];
+    } else {
+      std::fprintf(stderr,
+                   "usage: conic_bench [--reps N] [--ipopt-reps N] "
+                   "[--no-ipopt] [--filter SUBSTRING]\n");
+      return 2;
+    }
+  }
+  std::vector<Case> cases;
+  for (int nodes : {50, 100, 150}) {
+    for (auto [nx, nu] : {std::pair{4, 2}, {4, 3}, {6, 3}, {13, 4}}) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "ocp N=%d nx=%d nu=%d", nodes, nx, nu);
+      cases.push_back(
+          {name, "ocp-socp", bench::MakeOcpSocp({nodes, nx, nu, 1})});
+    }
+  }
+  const std::string root = std::string(VERTIPLAN_TEST_DATA_DIR) + "/testsets/";
+  for (const char* f :
+       {"ocp_generated/pdg_N20.txt", "ocp_generated/pdg_N50.txt",
+        "ocp_generated/pdg_N100.txt", "ocp_generated/oscmass_N50.txt",
+        "ocp_generated/oscmass_N100.txt", "socp_unit/qoco_cvxpy_socp_1.txt",
+        "socp_unit/qoco_cvxpy_socp_3ax0.txt", "cblib/sambal.qpsoc.txt",
+        "maros_meszaros/qpsoc/HS118.txt", "maros_meszaros/qpsoc/CVXQP1_S.txt",
+        "maros_meszaros/qpsoc/DUALC1.txt", "maros_meszaros/qpsoc/QAFIRO.txt",
+        "maros_meszaros/qpsoc/QSC205.txt", "maros_meszaros/qpsoc/KSIP.txt"}) {
+    ProblemFile pf;
+    const std::string err = ReadQpsocFile(root + f, &pf);
+    if (!err.empty()) {
+      std::fprintf(stderr, "%s\n", err.c_str());
+      return 1;
+    }
+    cases.push_back({pf.name, "testset", pf.problem});
+  }
+  std::printf(
+      "| set | problem | n | KKT dim | status | it | objective | ours "
+      "median [ms] | Ipopt it | Ipopt objective | Ipopt median [ms] | "
+      "ratio |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    if (!o.filter.empty() && c.name.find(o.filter) == std::string::npos) {
+      continue;
+    }
+    Run(c, o);
+  }
+  return 0;
+}
