@@ -114,6 +114,9 @@ struct Solver::Impl {
   Vec dx, dz, ds, dxa, dza, dsa;
   Vec d_x, d_z, d_s, w1, w2, lam2, Pxi;
   Vec tmp_n, tmp_c;
+  // Best iterate so far (restored after an abnormal stop).
+  Vec x_best, z_best, s_best;
+  double tau_best = 1.0, kappa_best = 1.0;
 
   Solution sol;
   Info info;
@@ -427,6 +430,7 @@ Status Solver::Impl::Run() {
     kkt.FillCones(cones);
     return true;
   };
+  double best_merit = std::numeric_limits<double>::infinity();
   int it = 0;
   for (;; ++it) {
     evaluate();
@@ -458,6 +462,16 @@ Status Solver::Impl::Run() {
                    "k/t %.2e  step %.3f\n",
                    it, rec.primal_objective, pres, dres, gap_abs, mu,
                    kappa / tau, last_step);
+    }
+    // Merit: the worst of the three relative optimality measures.
+    const double merit = std::max({pres, dres, std::min(gap_abs, gap_rel)});
+    if (merit < best_merit) {
+      best_merit = merit;
+      x_best = x;
+      z_best = z;
+      s_best = s;
+      tau_best = tau;
+      kappa_best = kappa;
     }
     const Status term = check(1.0);
     if (term != Status::kUnsolved) {
@@ -581,7 +595,20 @@ Status Solver::Impl::Run() {
   }
   info.iterations = it;
   if (abnormal) {
-    const Status reduced = check(st.reduced_tol_factor);
+    Status reduced = check(st.reduced_tol_factor);
+    const double merit_now = std::max({pres, dres, std::min(gap_abs, gap_rel)});
+    if (!IsInfeasible(reduced) && std::isfinite(best_merit) &&
+        !(merit_now <= best_merit)) {
+      // Late iterations of ill-conditioned problems can lose accuracy: fall
+      // back to the best iterate seen.
+      x = x_best;
+      z = z_best;
+      s = s_best;
+      tau = tau_best;
+      kappa = kappa_best;
+      evaluate();
+      reduced = check(st.reduced_tol_factor);
+    }
     if (reduced != Status::kUnsolved) {
       status = reduced;
       const char* what =
@@ -687,12 +714,13 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   im.data_dirty = false;
   const auto t3 = Clock::now();
   const int n = im.n, nc = im.nc, m = im.m;
-  for (Vec* v : {&im.x, &im.rx, &im.Px, &im.x2, &im.x1, &im.dx, &im.dxa,
-                 &im.d_x, &im.Pxi, &im.tmp_n}) {
+  for (Vec* v : {&im.x_best, &im.x, &im.rx, &im.Px, &im.x2, &im.x1, &im.dx,
+                 &im.dxa, &im.d_x, &im.Pxi, &im.tmp_n}) {
     v->setZero(n);
   }
-  for (Vec* v : {&im.z, &im.s, &im.rz, &im.Atz, &im.Ax, &im.z2, &im.z1, &im.dz,
-                 &im.ds, &im.dza, &im.dsa, &im.d_z, &im.d_s, &im.tmp_c}) {
+  for (Vec* v : {&im.z_best, &im.s_best, &im.z, &im.s, &im.rz, &im.Atz, &im.Ax,
+                 &im.z2, &im.z1, &im.dz, &im.ds, &im.dza, &im.dsa, &im.d_z,
+                 &im.d_s, &im.tmp_c}) {
     v->setZero(nc);
   }
   im.Atz.setZero(n);
