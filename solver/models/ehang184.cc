@@ -63,4 +63,12 @@ void Ehang184::Linearize(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
   B(3, 1) = inv_mass_;
 }
 
+void Ehang184::JacobianPattern(Eigen::Ref<Eigen::MatrixXi> A,
+                               Eigen::Ref<Eigen::MatrixXi> B) const {
+  A.setZero();
+  B.setZero();
+  A(0, 2) = A(1, 3) = A(2, 2) = A(3, 3) = 1;
+  B(2, 0) = B(3, 1) = 1;
+}
+
 }  // namespace vertiplan::models

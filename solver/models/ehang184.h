@@ -42,6 +42,8 @@ class Ehang184 final : public ocp::ModelBase<Ehang184> {
   void Linearize(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                  ocp::ConstVectorRef p, ocp::VectorRef f, ocp::MatrixRef A,
                  ocp::MatrixRef B) const override;
+  void JacobianPattern(Eigen::Ref<Eigen::MatrixXi> A,
+                       Eigen::Ref<Eigen::MatrixXi> B) const override;
 
   const Ehang184Parameters& parameters() const { return params_; }
   bool with_u3() const { return with_u3_; }

@@ -40,6 +40,15 @@ class DynamicsModel {
   // uses Ad1 (allocates); models on a hot path override it analytically.
   virtual void Linearize(ConstVectorRef x, ConstVectorRef u, ConstVectorRef p,
                          VectorRef f, MatrixRef A, MatrixRef B) const;
+
+  // Structural nonzeros of A (nx x nx) and B (nx x nu), 1 where an entry
+  // may be nonzero anywhere. Default: dense. Lets transcriptions keep a fixed,
+  // lean sparsity pattern.
+  virtual void JacobianPattern(Eigen::Ref<Eigen::MatrixXi> A,
+                               Eigen::Ref<Eigen::MatrixXi> B) const {
+    A.setOnes();
+    B.setOnes();
+  }
 };
 
 // Implements the three Evaluate overloads from one template
