@@ -1,0 +1,292 @@
+#include "solver/scp/engine.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "solver/conic/solver.h"
+#include "solver/scp/subproblem.h"
+
+namespace vertiplan::scp {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+// Step sup|z - zbar| per state (max over phases, phases must share nx for the
+// summary; a phase with fewer states contributes to its leading entries) and
+// per duration; and trust-region activity.
+void MeasureStep(const transcription::VariableLayout& lay,
+                 const Eigen::VectorXd& z, const Eigen::VectorXd& zbar,
+                 const Options& opt, double radius, IterationRecord* rec,
+                 bool* within_tolerance) {
+  int nx_max = 0;
+  for (int p = 0; p < lay.num_phases(); ++p)
+    nx_max = std::max(nx_max, lay.nx(p));
+  rec->step_state = Eigen::VectorXd::Zero(nx_max);
+  rec->step_duration = Eigen::VectorXd::Zero(lay.num_phases());
+  rec->trust_region_active_state = Eigen::VectorXi::Zero(nx_max);
+  rec->trust_region_active_duration = Eigen::VectorXi::Zero(lay.num_phases());
+  bool ok = true;
+  for (int p = 0; p < lay.num_phases(); ++p) {
+    for (int j = 0; j < lay.nx(p); ++j) {
+      const double d = radius * opt.trust_region_state[p][j];
+      double m = 0.0;
+      for (int k = 0; k < lay.num_nodes(p); ++k) {
+        const int c = lay.state(p, k) + j;
+        const double step = std::abs(z[c] - zbar[c]);
+        m = std::max(m, step);
+        if (step >= (1.0 - 1e-3) * d) ++rec->trust_region_active_state[j];
+      }
+      rec->step_state[j] = std::max(rec->step_state[j], m);
+      if (m > opt.tolerance_state[p][j]) ok = false;
+    }
+    const int c = lay.duration(p);
+    const double step = std::abs(z[c] - zbar[c]);
+    rec->step_duration[p] = step;
+    if (step >= (1.0 - 1e-3) * radius * opt.trust_region_duration[p]) {
+      ++rec->trust_region_active_duration[p];
+    }
+    if (step > opt.tolerance_duration[p]) ok = false;
+  }
+  *within_tolerance = ok;
+}
+
+Status FromConic(conic::Status s) {
+  if (s == conic::Status::kCancelled) return Status::kCancelled;
+  if (conic::IsInfeasible(s)) return Status::kSubproblemInfeasible;
+  return Status::kSubproblemFailed;
+}
+
+}  // namespace
+
+std::string_view ToString(Status status) {
+  switch (status) {
+    case Status::kNotRun:
+      return "not_run";
+    case Status::kConverged:
+      return "converged";
+    case Status::kMaxIterations:
+      return "max_iterations";
+    case Status::kSubproblemInfeasible:
+      return "subproblem_infeasible";
+    case Status::kSubproblemFailed:
+      return "subproblem_failed";
+    case Status::kTrustRegionCollapsed:
+      return "trust_region_collapsed";
+    case Status::kCancelled:
+      return "cancelled";
+    case Status::kDeadline:
+      return "deadline";
+    case Status::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+Result Solve(transcription::Trapezoidal& tr, const Eigen::VectorXd& z0,
+             const Options& options, const Control& control) {
+  Result res;
+  const Clock::time_point t_start = Clock::now();
+  const auto& prob = tr.problem();
+  std::string err = prob.Validate();
+  if (err.empty()) err = tr.Validate();
+  if (err.empty()) err = options.Validate(prob.num_phases());
+  if (err.empty() && z0.size() != tr.num_variables()) {
+    err = "z0: size must equal the transcription's variable count";
+  }
+  if (err.empty() && !z0.allFinite()) err = "z0: must be finite";
+  for (const auto& ph : prob.phases) {
+    if (err.empty() && !ph.nonconvex_constraints.empty()) {
+      err = "phase " + ph.name +
+            ": nonconvex path constraints are not supported by SCP yet";
+    }
+  }
+  if (!err.empty()) {
+    res.status = Status::kInvalidInput;
+    res.message = err;
+    return res;
+  }
+
+  const bool robust = options.mode == Mode::kRobust;
+  const double lambda = options.virtual_control_weight;
+  Subproblem sub(tr, options);
+  conic::Solver solver;
+  if (control.should_cancel) solver.SetCancelCallback(control.should_cancel);
+  bool solver_ready = false;
+
+  Eigen::VectorXd zbar = z0;
+  Eigen::VectorXd zc(z0.size());
+  Eigen::VectorXd defects(tr.num_defects());
+  double r = 1.0;  // radius relative to options.radius_factor * baseline
+  double merit_bar = 0.0;
+  double cost_bar = 0.0;
+  double maxdef_bar = 0.0;
+
+  auto evaluate = [&](const Eigen::VectorXd& z, double* cost, double* l1,
+                      double* maxdef) {
+    const Clock::time_point t0 = Clock::now();
+    *cost = tr.Cost(z);
+    tr.Defects(z, defects);
+    const Eigen::ArrayXd sd =
+        (defects.array() * sub.defect_row_scale().array()).abs();
+    *l1 = sd.sum();
+    *maxdef = sd.size() ? sd.maxCoeff() : 0.0;
+    res.timings.evaluate_s += Seconds(t0, Clock::now());
+  };
+
+  {
+    const Clock::time_point t0 = Clock::now();
+    tr.Linearize(zbar);
+    res.timings.linearize_assemble_s += Seconds(t0, Clock::now());
+  }
+  bool first = true;
+  Status status = Status::kNotRun;
+  std::string message;
+  for (int it = 1; it <= options.max_iterations; ++it) {
+    if (control.should_cancel && control.should_cancel()) {
+      status = Status::kCancelled;
+      message = "cancelled before iteration " + std::to_string(it);
+      break;
+    }
+    if (control.deadline && Clock::now() >= *control.deadline) {
+      status = Status::kDeadline;
+      message = "deadline reached before iteration " + std::to_string(it);
+      break;
+    }
+    IterationRecord rec;
+    rec.iteration = it;
+    const double radius = r * options.radius_factor;
+    rec.radius_factor = radius;
+    Clock::time_point t0 = Clock::now();
+    sub.Assemble(zbar, radius);
+    rec.assemble_time_s = Seconds(t0, Clock::now());
+    res.timings.linearize_assemble_s += rec.assemble_time_s;
+    const double js = sub.cost_scale();
+    if (first) {
+      double l1 = 0.0;
+      evaluate(zbar, &cost_bar, &l1, &maxdef_bar);
+      merit_bar = cost_bar / js + lambda * l1;
+      first = false;
+    }
+    const conic::Problem& qp = sub.problem();
+    t0 = Clock::now();
+    conic::Status st;
+    if (!solver_ready) {
+      st = solver.Setup(qp, options.conic);
+      res.timings.conic_setup_s += Seconds(t0, Clock::now());
+      if (st == conic::Status::kInvalidInput) {
+        status = Status::kSubproblemFailed;
+        message =
+            "conic setup rejected the subproblem: " + solver.info().message;
+        break;
+      }
+      solver_ready = true;
+    } else {
+      solver.UpdateMatrices(qp.P, qp.A, qp.G);
+      solver.UpdateLinearCost(qp.q);
+      solver.UpdateEqualityRhs(qp.b);
+      solver.UpdateConeRhs(qp.h);
+      res.timings.conic_setup_s += Seconds(t0, Clock::now());
+    }
+    t0 = Clock::now();
+    st = solver.Solve();
+    rec.subproblem_time_s = Seconds(t0, Clock::now());
+    res.timings.conic_solve_s += rec.subproblem_time_s;
+    rec.subproblem_status = st;
+    rec.subproblem_iterations = solver.info().iterations;
+    res.iterations = it;
+
+    if (!conic::IsSolved(st)) {
+      rec.accepted = false;
+      rec.cost = cost_bar;
+      res.history.push_back(rec);
+      if (control.on_iteration) control.on_iteration(res.history.back());
+      if (robust && st != conic::Status::kCancelled &&
+          r * options.shrink >= options.min_radius_factor) {
+        r *= options.shrink;
+        continue;
+      }
+      status = FromConic(st);
+      message = "subproblem " + std::to_string(it) + ": " +
+                std::string(conic::ToString(st)) + " (" +
+                solver.info().message + ")";
+      break;
+    }
+    const Eigen::VectorXd& x = solver.solution().x;
+    sub.Extract(x, zc);
+    const double model = sub.Objective(x);
+    rec.virtual_control_l1 = sub.VirtualControlL1(x);
+    rec.model_objective = (model - lambda * rec.virtual_control_l1) * js;
+    bool step_ok = false;
+    MeasureStep(tr.layout(), zc, zbar, options, radius, &rec, &step_ok);
+    double cost_c = 0.0, l1_c = 0.0, maxdef_c = 0.0;
+    evaluate(zc, &cost_c, &l1_c, &maxdef_c);
+    rec.cost = cost_c;
+    rec.max_defect = maxdef_c;
+    rec.merit = cost_c / js + lambda * l1_c;
+    if (control.diagnostic) rec.relaxation_gap = control.diagnostic(zc);
+
+    bool converged = false;
+    if (!robust) {
+      // Paper: always take the step; stop on (65).
+      rec.accepted = true;
+      converged = step_ok;
+    } else {
+      const double predicted = merit_bar - model;
+      const double actual = merit_bar - rec.merit;
+      const double tiny = 1e-12 * std::max(1.0, std::abs(merit_bar));
+      rec.rho = predicted > tiny ? actual / predicted
+                                 : (actual >= -tiny ? 1.0 : -1.0);
+      const bool defect_ok = maxdef_c <= options.defect_tolerance;
+      rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
+      converged = rec.accepted && step_ok && defect_ok;
+      if (!rec.accepted || rec.rho < options.rho1) {
+        r *= options.shrink;
+      } else if (rec.rho >= options.rho2) {
+        r = std::min(r * options.grow, options.max_radius_factor);
+      }
+    }
+    if (rec.accepted) {
+      zbar.swap(zc);
+      cost_bar = cost_c;
+      maxdef_bar = maxdef_c;
+      merit_bar = rec.merit;
+      if (!converged) {
+        t0 = Clock::now();
+        tr.Linearize(zbar);
+        res.timings.linearize_assemble_s += Seconds(t0, Clock::now());
+      }
+    }
+    res.history.push_back(rec);
+    if (control.on_iteration) control.on_iteration(res.history.back());
+    if (converged) {
+      status = Status::kConverged;
+      message = "converged in " + std::to_string(it) + " iterations";
+      break;
+    }
+    if (robust && r < options.min_radius_factor) {
+      status = Status::kTrustRegionCollapsed;
+      message = "trust region shrank below min_radius_factor at iteration " +
+                std::to_string(it);
+      break;
+    }
+  }
+  if (status == Status::kNotRun) {
+    status = Status::kMaxIterations;
+    message = "no convergence within " +
+              std::to_string(options.max_iterations) + " iterations";
+  }
+  res.status = status;
+  res.message = message;
+  res.z = zbar;
+  res.trajectory = tr.ToTrajectory(zbar);
+  res.cost = cost_bar;
+  res.max_defect = maxdef_bar;
+  res.timings.total_s = Seconds(t_start, Clock::now());
+  return res;
+}
+
+}  // namespace vertiplan::scp

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+#include "solver/conic/settings.h"
+
+namespace vertiplan::scp {
+
+// kPaper: the cruise/descent paper's method as published: hard linearised
+// dynamics, fixed box trust region (47), stop when (65) holds.
+// kRobust: SCvx-style: l1-penalised virtual control on the defects, the same
+// box scaled by an adaptive radius, acceptance on the true nonlinear cost
+// plus the defect penalty; converged on step (65) and defect.
+enum class Mode { kPaper, kRobust };
+
+std::string_view ToString(Mode mode);
+
+struct Options {
+  Mode mode = Mode::kRobust;
+  int max_iterations = 50;  // subproblems solved, rejected ones included
+
+  // Trust region (47), physical units: per phase, per state; and per phase on
+  // the duration. Infinite entries leave that component free. Required.
+  std::vector<Eigen::VectorXd> trust_region_state;
+  std::vector<double> trust_region_duration;
+  double radius_factor = 1.0;  // multiplies the box (Table 4 sweep)
+
+  // Stopping test (65): sup |x^k - x^(k-1)| <= tolerance, per phase per state,
+  // and on the durations. Required.
+  std::vector<Eigen::VectorXd> tolerance_state;
+  std::vector<double> tolerance_duration;
+
+  // Robust mode.
+  double virtual_control_weight = 1e3;  // on the scaled l1 defect
+  double defect_tolerance = 1e-6;       // max scaled |defect| to converge
+  double rho0 = 0.0;                    // below: reject the step and shrink
+  double rho1 = 0.25;                   // below: accept and shrink
+  double rho2 = 0.7;                    // above: accept and grow
+  double shrink = 0.5;                  // radius multipliers
+  double grow = 2.0;
+  double min_radius_factor = 1e-3;  // below: give up (trust region collapsed)
+  double max_radius_factor = 1.0;   // never larger than the baseline box
+
+  // Cost scale of the subproblem objective; 0: |cost of the first reference|.
+  double cost_scale = 0.0;
+
+  conic::Settings conic;
+
+  // Empty when valid; otherwise "Options.<field> = <value>: <rule>".
+  std::string Validate(int num_phases) const;
+};
+
+}  // namespace vertiplan::scp
