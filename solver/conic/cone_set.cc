@@ -106,8 +106,7 @@ bool ConeSet::UpdateScaling(const double* s, const double* z) {
     const double* zc = z + off;
     const double s_res = SocResidual(sc, k);
     const double z_res = SocResidual(zc, k);
-    if (!(s_res > 0.0) || !(z_res > 0.0) || !(sc[0] > 0.0) ||
-        !(zc[0] > 0.0)) {
+    if (!(s_res > 0.0) || !(z_res > 0.0) || !(sc[0] > 0.0) || !(zc[0] > 0.0)) {
       return false;
     }
     const double s_scale = std::sqrt(s_res);
@@ -271,8 +270,8 @@ double ConeSet::StepLength(const double* x, const double* dx,
   }
   for (size_t c = 0; c < soc_dim_.size(); ++c) {
     const int off = soc_off_[c];
-    alpha = std::min(alpha, SocStepLength(x + off, dx + off, soc_dim_[c],
-                                          alpha));
+    alpha =
+        std::min(alpha, SocStepLength(x + off, dx + off, soc_dim_[c], alpha));
   }
   return std::max(alpha, 0.0);
 }

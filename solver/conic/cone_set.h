@@ -54,8 +54,7 @@ class ConeSet {
   double SocH(int i, int r, int c) const;
   // Expansion H_i = eta^2 (D + u u' - v v'), D = diag(d, 1, ..., 1),
   // u = (u0, u1 w1), v = (0, v1 w1). Returns false if not representable.
-  bool SocExpansion(int i, double* d, double* u0, double* u1,
-                    double* v1) const;
+  bool SocExpansion(int i, double* d, double* u0, double* u1, double* v1) const;
 
   // Jordan product w = x o y.
   void Product(const double* x, const double* y, double* w) const;

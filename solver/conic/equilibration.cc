@@ -50,8 +50,7 @@ Scaling ComputeRuiz(const SparseMatrix& P, const SparseMatrix& A,
     dn.setZero();
     en.setZero();
     for (int j = 0; j < Ps.outerSize(); ++j) {
-      for (int k = Ps.outerIndexPtr()[j]; k < Ps.outerIndexPtr()[j + 1];
-           ++k) {
+      for (int k = Ps.outerIndexPtr()[j]; k < Ps.outerIndexPtr()[j + 1]; ++k) {
         const int i = Ps.innerIndexPtr()[k];
         const double v = std::abs(Ps.valuePtr()[k]);
         dn[j] = std::max(dn[j], v);
@@ -59,8 +58,7 @@ Scaling ComputeRuiz(const SparseMatrix& P, const SparseMatrix& A,
       }
     }
     for (int j = 0; j < As.outerSize(); ++j) {
-      for (int k = As.outerIndexPtr()[j]; k < As.outerIndexPtr()[j + 1];
-           ++k) {
+      for (int k = As.outerIndexPtr()[j]; k < As.outerIndexPtr()[j + 1]; ++k) {
         const int i = As.innerIndexPtr()[k];
         const double v = std::abs(As.valuePtr()[k]);
         dn[j] = std::max(dn[j], v);
@@ -93,8 +91,7 @@ Scaling ComputeRuiz(const SparseMatrix& P, const SparseMatrix& A,
   if (n > 0) {
     dn.setZero();
     for (int j = 0; j < Ps.outerSize(); ++j) {
-      for (int k = Ps.outerIndexPtr()[j]; k < Ps.outerIndexPtr()[j + 1];
-           ++k) {
+      for (int k = Ps.outerIndexPtr()[j]; k < Ps.outerIndexPtr()[j + 1]; ++k) {
         const int i = Ps.innerIndexPtr()[k];
         const double v = std::abs(Ps.valuePtr()[k]);
         dn[j] = std::max(dn[j], v);

@@ -42,7 +42,7 @@ struct Info {
   double analysis_time_s = 0.0;       // ordering + symbolic, in Setup()
   double factor_time_s = 0.0;         // numeric LDL' factorisations
   double linear_solve_time_s = 0.0;   // triangular solves + refinement
-  double kkt_residual = 0.0;  // last refinement residual (inf-norm)
+  double kkt_residual = 0.0;          // last refinement residual (inf-norm)
   // Iteration history of the last Solve() (capacity reserved at Setup()).
   std::vector<IterationRecord> history;
 };

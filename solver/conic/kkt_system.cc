@@ -180,8 +180,9 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     std::copy(colptr_.begin(), colptr_.end(), eigen_matrix_.outerIndexPtr());
     std::copy(rows_.begin(), rows_.end(), eigen_matrix_.innerIndexPtr());
     std::fill(eigen_matrix_.valuePtr(), eigen_matrix_.valuePtr() + nnz, 1.0);
-    eigen_ = std::make_unique<Eigen::SimplicialLDLT<
-        SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>>>();
+    eigen_ =
+        std::make_unique<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper,
+                                               Eigen::NaturalOrdering<int>>>();
     eigen_->analyzePattern(eigen_matrix_);
     eigen_work_.resize(dim_);
   } else if (!ldl_.Analyze(dim_, colptr_.data(), rows_.data())) {

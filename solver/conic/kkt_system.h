@@ -73,9 +73,9 @@ class KktSystem {
   // Permuted upper-triangular pattern (CSC).
   std::vector<int> colptr_, rows_;
   std::vector<double> values_;
-  std::vector<double> shift_;         // signed static regularisation per row
-  std::vector<signed char> signs_;    // expected pivot signs (permuted)
-  std::vector<int> newpos_;           // original index -> permuted index
+  std::vector<double> shift_;       // signed static regularisation per row
+  std::vector<signed char> signs_;  // expected pivot signs (permuted)
+  std::vector<int> newpos_;         // original index -> permuted index
   // Value maps into values_.
   std::vector<int> pmap_, amap_, diag_;
   std::vector<int> soc_block_start_;  // per SOC: first slot in block_slots_

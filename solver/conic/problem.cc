@@ -51,8 +51,8 @@ std::string Problem::Validate() const {
     return os.str();
   }
   if (b.size() != A.rows()) {
-    os << "Problem.b: size " << b.size() << " must equal A.rows() = "
-       << A.rows();
+    os << "Problem.b: size " << b.size()
+       << " must equal A.rows() = " << A.rows();
     return os.str();
   }
   if (!AllFinite(A)) return "Problem.A: entries must be finite";
@@ -62,8 +62,8 @@ std::string Problem::Validate() const {
     return os.str();
   }
   if (h.size() != G.rows()) {
-    os << "Problem.h: size " << h.size() << " must equal G.rows() = "
-       << G.rows();
+    os << "Problem.h: size " << h.size()
+       << " must equal G.rows() = " << G.rows();
     return os.str();
   }
   if (!AllFinite(G)) return "Problem.G: entries must be finite";

@@ -39,7 +39,8 @@ struct Settings {
 
 // True for the names Settings::kkt_backend accepts: "auto" (= "ldl"), "ldl"
 // (our sparse LDL' with sign-aware dynamic regularisation, AMD ordering) and
-// "eigen" (Eigen's SimplicialLDLT with AMD ordering; allocates per factorisation).
+// "eigen" (Eigen's SimplicialLDLT with AMD ordering; allocates per
+// factorisation).
 bool IsKnownKktBackend(const std::string& name);
 
 }  // namespace vertiplan::conic

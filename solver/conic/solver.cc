@@ -23,7 +23,9 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-double InfNorm(const Vec& v) { return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0; }
+double InfNorm(const Vec& v) {
+  return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
+}
 
 // y = M x for CSC M (y sized rows, overwritten).
 void MulCsc(const SparseMatrix& M, const Vec& x, Vec* y) {
@@ -123,8 +125,8 @@ struct Solver::Impl {
   // and returns (dtau, dkappa).
   std::pair<double, double> Direction(const Vec& dxr, const Vec& dzr,
                                       double dtau_r, const Vec& dsr,
-                                      double dkappa_r, double denom,
-                                      Vec* out_x, Vec* out_z, Vec* out_s);
+                                      double dkappa_r, double denom, Vec* out_x,
+                                      Vec* out_z, Vec* out_s);
   double MaxStep(const Vec& dxs, const Vec& dzs, double dt, double dk) const;
   void Finish(Status st, const char* msg);
 };
@@ -231,9 +233,11 @@ void Solver::Impl::Finish(Status st, const char* msg) {
   info.message = msg;
 }
 
-std::pair<double, double> Solver::Impl::Direction(
-    const Vec& dxr, const Vec& dzr, double dtau_r, const Vec& dsr,
-    double dkappa_r, double denom, Vec* ox, Vec* oz, Vec* os) {
+std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
+                                                  const Vec& dzr, double dtau_r,
+                                                  const Vec& dsr,
+                                                  double dkappa_r, double denom,
+                                                  Vec* ox, Vec* oz, Vec* os) {
   // w1 = W (lambda \ d_s) on the cone rows.
   if (m) {
     cones.DivideByLambda(dsr.data() + p, w2.data());
@@ -244,8 +248,8 @@ std::pair<double, double> Solver::Impl::Direction(
   auto ts = Clock::now();
   info.kkt_residual = kkt.Solve(dxr.data(), tmp_c.data(), x1.data(), z1.data());
   info.linear_solve_time_s += Seconds(ts, Clock::now());
-  const double num = dtau_r - dkappa_r / tau - qs.dot(x1) - bs.dot(z1) -
-                     2.0 * Pxi.dot(x1);
+  const double num =
+      dtau_r - dkappa_r / tau - qs.dot(x1) - bs.dot(z1) - 2.0 * Pxi.dot(x1);
   const double dtau = num / denom;
   *ox = x1 + dtau * x2;
   *oz = z1 + dtau * z2;
@@ -350,8 +354,7 @@ Status Solver::Impl::Run() {
     const double ns =
         nc ? (s.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
     const double nz =
-        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / (c * tau)
-           : 0.0;
+        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / (c * tau) : 0.0;
     const double rp =
         nc ? (rz.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
     const double rd =
@@ -362,13 +365,13 @@ Status Solver::Impl::Run() {
     cost_p = qx / (c * tau) + 0.5 * xpx_u;
     cost_d = -bz / (c * tau) - 0.5 * xpx_u;
     gap_abs = std::abs(cost_p - cost_d);
-    gap_rel = gap_abs / std::max(1.0, std::min(std::abs(cost_p),
-                                               std::abs(cost_d)));
+    gap_rel =
+        gap_abs / std::max(1.0, std::min(std::abs(cost_p), std::abs(cost_d)));
     // Certificates, normalised to unit inf-norm (unscaled).
     pinf_ratio = dinf_ratio = std::numeric_limits<double>::infinity();
     pinf_b = dinf_q = 0.0;
-    const double zn = nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / c
-                         : 0.0;
+    const double zn =
+        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / c : 0.0;
     if (zn > 0.0 && bz < 0.0) {
       pinf_b = -bz / c / zn;
       const double atz =
@@ -382,8 +385,7 @@ Status Solver::Impl::Run() {
           (Px.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / c / xn;
       tmp_c = Ax + s;
       const double axs =
-          nc ? (tmp_c.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / xn
-             : 0.0;
+          nc ? (tmp_c.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / xn : 0.0;
       dinf_ratio = std::max(px, axs) / dinf_q;
     }
   };
@@ -486,8 +488,7 @@ Status Solver::Impl::Run() {
     Pxi = Px / tau;
     const double denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) -
                          Pxi.dot(x) / tau - kappa / tau;
-    const double rtau =
-        -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
+    const double rtau = -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
     // Affine direction.
     d_s.setZero();
     if (m) {
@@ -542,8 +543,7 @@ Status Solver::Impl::Run() {
     const Status reduced = check(st.reduced_tol_factor);
     if (reduced != Status::kUnsolved) {
       status = reduced;
-      message = reduced == Status::kAlmostSolved
-                    ? "solved to reduced accuracy"
+      message = reduced == Status::kAlmostSolved ? "solved to reduced accuracy"
                 : reduced == Status::kPrimalInfeasible
                     ? "primal infeasible (certificate to reduced accuracy)"
                     : "dual infeasible (certificate to reduced accuracy)";
@@ -643,9 +643,8 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
                  &im.d_x, &im.Pxi, &im.tmp_n}) {
     v->setZero(n);
   }
-  for (Vec* v : {&im.z, &im.s, &im.rz, &im.Atz, &im.Ax, &im.z2, &im.z1,
-                 &im.dz, &im.ds, &im.dza, &im.dsa, &im.d_z, &im.d_s,
-                 &im.tmp_c}) {
+  for (Vec* v : {&im.z, &im.s, &im.rz, &im.Atz, &im.Ax, &im.z2, &im.z1, &im.dz,
+                 &im.ds, &im.dza, &im.dsa, &im.d_z, &im.d_s, &im.tmp_c}) {
     v->setZero(nc);
   }
   im.Atz.setZero(n);
@@ -729,26 +728,32 @@ Status Solver::UpdateMatrices(const SparseMatrix& P, const SparseMatrix& A,
   if (!im.ready) return bad("UpdateMatrices: Setup() has not succeeded");
   const bool p_empty = P.rows() == 0 && im.P_user_pattern.nonZeros() == 0;
   if (!p_empty && !SamePattern(P, im.P_user_pattern)) {
-    return bad("UpdateMatrices: P must have the sparsity pattern given at "
-               "Setup() (compressed)");
+    return bad(
+        "UpdateMatrices: P must have the sparsity pattern given at "
+        "Setup() (compressed)");
   }
   const bool a_empty = A.rows() == 0 && im.A_user_pattern.nonZeros() == 0;
   if (!a_empty && !SamePattern(A, im.A_user_pattern)) {
-    return bad("UpdateMatrices: A must have the sparsity pattern given at "
-               "Setup() (compressed)");
+    return bad(
+        "UpdateMatrices: A must have the sparsity pattern given at "
+        "Setup() (compressed)");
   }
   if (!SamePattern(G, im.G_user_pattern)) {
-    return bad("UpdateMatrices: G must have the sparsity pattern given at "
-               "Setup() (compressed)");
+    return bad(
+        "UpdateMatrices: G must have the sparsity pattern given at "
+        "Setup() (compressed)");
   }
   for (int k = 0; k < P.nonZeros(); ++k) {
-    if (!std::isfinite(P.valuePtr()[k])) return bad("UpdateMatrices: P not finite");
+    if (!std::isfinite(P.valuePtr()[k]))
+      return bad("UpdateMatrices: P not finite");
   }
   for (int k = 0; k < A.nonZeros(); ++k) {
-    if (!std::isfinite(A.valuePtr()[k])) return bad("UpdateMatrices: A not finite");
+    if (!std::isfinite(A.valuePtr()[k]))
+      return bad("UpdateMatrices: A not finite");
   }
   for (int k = 0; k < G.nonZeros(); ++k) {
-    if (!std::isfinite(G.valuePtr()[k])) return bad("UpdateMatrices: G not finite");
+    if (!std::isfinite(G.valuePtr()[k]))
+      return bad("UpdateMatrices: G not finite");
   }
   if (!p_empty) {
     for (int k = 0; k < P.nonZeros(); ++k) {

@@ -1,11 +1,12 @@
 #include "solver/missions/cruise_descent.h"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <sstream>
 
-#include "solver/guess/straight_line.h"
+#include "solver/guess/ramp_hold_ramp.h"
 #include "solver/ocp/running_cost.h"
 
 namespace vertiplan::missions {
@@ -95,12 +96,17 @@ CruiseDescentSetup BuildCruiseDescent(const CruiseDescentSpec& spec) {
   const double tmax = spec.thrust_max_n;
   const double tan_max = std::tan(spec.pitch_max_deg * std::numbers::pi / 180);
 
-  // Guessed durations from the path lengths at the mean speed they imply.
+  // Guessed durations (the paper: "based on the flight distance and the
+  // steady-state airspeed"): cruise at the initial speed v0, then slow
+  // to the transition speed at kGuessAccel; the descent takes the rest.
+  const double v0 =
+      std::max(std::hypot(spec.initial_state[2], spec.initial_state[3]), 1.0);
   const double d1 = std::hypot(spec.tod_x_m - spec.initial_state[0],
                                spec.tod_z_m - spec.initial_state[1]);
-  const double d2 = std::hypot(spec.final_state[0] - spec.tod_x_m,
-                               spec.final_state[1] - spec.tod_z_m);
-  const double sigma1 = spec.rta_s * d1 / (d1 + d2);
+  const double vt = spec.final_state[0] > spec.tod_x_m ? v0 : 0.0;
+  constexpr double kGuessAccel = 0.5;  // m/s^2
+  double sigma1 = (d1 + v0 * (v0 - vt) / (2.0 * kGuessAccel)) / v0;
+  sigma1 = std::clamp(sigma1, 0.02 * spec.rta_s, 0.98 * spec.rta_s);
   const double sigma2 = spec.rta_s - sigma1;
 
   // Running cost: ½ u3 (Problem 4) or ½ (u1^2 + u2^2) (Problem 5).
@@ -205,19 +211,21 @@ CruiseDescentSetup BuildCruiseDescent(const CruiseDescentSpec& spec) {
   out.mesh = transcription::Mesh::Uniform(
       {spec.cruise_segments, spec.descent_segments});
 
-  // Straight lines between the phase ends; the transition velocity is the
-  // descent's mean velocity, controls hover.
-  Eigen::Vector4d tod(spec.tod_x_m, spec.tod_z_m, 0.0, 0.0);
-  tod[2] = (spec.final_state[0] - spec.tod_x_m) / sigma2;
-  tod[3] = (spec.final_state[1] - spec.tod_z_m) / sigma2;
+  // Ramp-hold-ramp velocities between the phase ends, positions their
+  // integral (a straight-line state interpolation is kinematically
+  // inconsistent and makes the first subproblem infeasible under the paper's
+  // 5 m / 3 m/s box). At the top of descent: the descent's mean horizontal
+  // speed, no vertical speed.
+  const Eigen::Vector4d tod(spec.tod_x_m, spec.tod_z_m, vt, 0.0);
   Eigen::VectorXd hover = Eigen::VectorXd::Zero(nu);
   hover[1] = weight;
   if (relaxed) hover[2] = weight * weight;
-  out.guess = guess::StraightLine(
-      prob,
-      {{spec.initial_state, tod, hover, sigma1},
-       {tod, spec.final_state, hover, sigma2}},
-      {spec.cruise_segments + 1, spec.descent_segments + 1});
+  out.guess =
+      guess::RampHoldRamp(prob,
+                          {{spec.initial_state, tod, hover, sigma1},
+                           {tod, spec.final_state, hover, sigma2}},
+                          {spec.cruise_segments + 1, spec.descent_segments + 1},
+                          {{0, 2}, {1, 3}}, kGuessAccel, 0.005);
 
   // Section IV: delta = [200 m, 5 m, 3 m/s, 3 m/s, 0.1 sigma_init],
   // epsilon = [0.5 m, 0.5 m, 0.3 m/s, 0.3 m/s, 0.8 s].

@@ -52,7 +52,7 @@ std::string Options::Validate(int num_phases) const {
                "in (0, max_radius_factor]");
   }
   if (!(cost_scale >= 0)) return bad("cost_scale", cost_scale, ">= 0");
-  return "";  // conic settings are validated by conic::Solver::Setup
+  return conic.Validate();
 }
 
 }  // namespace vertiplan::scp
