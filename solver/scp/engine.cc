@@ -86,7 +86,7 @@ std::string_view ToString(Status status) {
   return "unknown";
 }
 
-Result Solve(transcription::Trapezoidal& tr, const Eigen::VectorXd& z0,
+Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
              const Options& options, const Control& control) {
   Result res;
   const Clock::time_point t_start = Clock::now();
@@ -217,7 +217,7 @@ Result Solve(transcription::Trapezoidal& tr, const Eigen::VectorXd& z0,
     }
     const Eigen::VectorXd& x = solver.solution().x;
     sub.Extract(x, zc);
-    const double model = sub.Objective(x);
+    const double model = sub.Objective(x) - sub.ProximalTerm(x, zbar);
     rec.virtual_control_l1 = sub.VirtualControlL1(x);
     rec.model_objective = (model - lambda * rec.virtual_control_l1) * js;
     bool step_ok = false;

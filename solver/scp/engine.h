@@ -6,7 +6,7 @@
 
 #include "solver/scp/options.h"
 #include "solver/scp/result.h"
-#include "solver/transcription/trapezoidal.h"
+#include "solver/transcription/transcription.h"
 
 namespace vertiplan::scp {
 
@@ -21,7 +21,7 @@ struct Control {
 
 // Sequential convex programming on a trapezoidal transcription, from the
 // physical decision vector z0. Never throws.
-Result Solve(transcription::Trapezoidal& transcription,
+Result Solve(transcription::Transcription& transcription,
              const Eigen::VectorXd& z0, const Options& options,
              const Control& control = {});
 

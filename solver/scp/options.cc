@@ -51,6 +51,9 @@ std::string Options::Validate(int num_phases) const {
     return bad("min_radius_factor", min_radius_factor,
                "in (0, max_radius_factor]");
   }
+  if (!(proximal_weight >= 0)) {
+    return bad("proximal_weight", proximal_weight, ">= 0");
+  }
   if (!(cost_scale >= 0)) return bad("cost_scale", cost_scale, ">= 0");
   return conic.Validate();
 }

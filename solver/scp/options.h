@@ -42,6 +42,11 @@ struct Options {
   double grow = 2.0;
   double min_radius_factor = 1e-3;  // below: give up (trust region collapsed)
   double max_radius_factor = 1.0;   // never larger than the baseline box
+  // Proximal term w * sum (xhat - xhat_bar)^2 over the scaled states of all
+  // nodes (robust mode): damps drift along nearly flat cost directions,
+  // which otherwise leaves wiggles that bulge through state bounds between
+  // nodes. Not part of the acceptance test's model decrease.
+  double proximal_weight = 1e-3;
 
   // Cost scale of the subproblem objective; 0: |cost of the first reference|.
   double cost_scale = 0.0;

@@ -25,7 +25,7 @@ std::vector<int> Slots(const conic::SparseMatrix& m,
 
 }  // namespace
 
-Subproblem::Subproblem(const transcription::Trapezoidal& transcription,
+Subproblem::Subproblem(const transcription::Transcription& transcription,
                        const Options& options)
     : tr_(&transcription),
       options_(options),
@@ -385,6 +385,22 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
   for (int v = 0; v < nv_; ++v) {
     qp_.q[nz_ + v] = options_.virtual_control_weight;
   }
+  proximal_constant_ = 0.0;
+  if (virtual_control_ && options_.proximal_weight > 0.0) {
+    const double w = options_.proximal_weight;
+    for (int p = 0; p < lay.num_phases(); ++p) {
+      for (int k = 0; k < lay.num_nodes(p); ++k) {
+        for (int j = 0; j < lay.nx(p); ++j) {
+          const int c = lay.state(p, k) + j;
+          const double xb = zbar[c] / s[c];
+          bld.P(c, c, 2.0 * w);
+          qp_.q[c] -= 2.0 * w * xb;
+          proximal_constant_ += w * xb * xb;
+        }
+      }
+    }
+    qp_.objective_constant += proximal_constant_;
+  }
   (void)inf;
 }
 
@@ -399,6 +415,23 @@ double Subproblem::VirtualControlL1(const Eigen::VectorXd& x) const {
     sum += std::abs(x[nz_ + 2 * r] - x[nz_ + 2 * r + 1]);
   }
   return sum;
+}
+
+double Subproblem::ProximalTerm(const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& zbar) const {
+  if (!virtual_control_ || options_.proximal_weight <= 0.0) return 0.0;
+  double sum = 0.0;
+  const auto& lay = tr_->layout();
+  for (int p = 0; p < lay.num_phases(); ++p) {
+    for (int k = 0; k < lay.num_nodes(p); ++k) {
+      for (int j = 0; j < lay.nx(p); ++j) {
+        const int c = lay.state(p, k) + j;
+        const double d = x[c] - zbar[c] / scale_[c];
+        sum += d * d;
+      }
+    }
+  }
+  return options_.proximal_weight * sum;
 }
 
 double Subproblem::Objective(const Eigen::VectorXd& x) const {

@@ -6,7 +6,7 @@
 
 #include "solver/conic/problem.h"
 #include "solver/scp/options.h"
-#include "solver/transcription/trapezoidal.h"
+#include "solver/transcription/transcription.h"
 
 namespace vertiplan::scp {
 
@@ -17,7 +17,7 @@ namespace vertiplan::scp {
 // set up once can be updated.
 class Subproblem {
  public:
-  Subproblem(const transcription::Trapezoidal& transcription,
+  Subproblem(const transcription::Transcription& transcription,
              const Options& options);
 
   // The transcription must be linearised at zbar.
@@ -38,17 +38,21 @@ class Subproblem {
   double VirtualControlL1(const Eigen::VectorXd& x) const;
   // 0.5 x'Px + q'x + constant: the subproblem's objective (scaled units).
   double Objective(const Eigen::VectorXd& x) const;
+  // The proximal part of Objective() (robust mode), about zbar.
+  double ProximalTerm(const Eigen::VectorXd& x,
+                      const Eigen::VectorXd& zbar) const;
 
  private:
   class Builder;
   void Emit(const Eigen::VectorXd& zbar, double radius_factor);
 
-  const transcription::Trapezoidal* tr_;
+  const transcription::Transcription* tr_;
   Options options_;
   bool virtual_control_;
   int nz_ = 0;
   int nv_ = 0;
   double cost_scale_ = 0.0;
+  double proximal_constant_ = 0.0;
   bool assembled_ = false;
   conic::Problem qp_;
   Eigen::VectorXd scale_, defect_scale_, defect_rhs_;

@@ -1,0 +1,55 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "solver/transcription/transcription.h"
+
+namespace vertiplan::transcription {
+
+// First-order-hold exact discretisation (multiple shooting): controls linear
+// between nodes, the defect of interval i is
+//   d_i = x_i - F(x_{i-1}, u_{i-1}, u_i, sigma),
+// F the flow of x' = sigma f(x, u(tau)) over the interval; the linearisation
+// integrates the variational equations for dF/dx, dF/du-, dF/du+ and
+// dF/dsigma alongside. Integration: classical RK4 with `substeps` steps per
+// interval. The plan then flies as planned (up to the defect tolerance),
+// which trapezoidal collocation on long intervals does not.
+class FirstOrderHold final : public Transcription {
+ public:
+  FirstOrderHold(const ocp::MultiPhaseProblem& problem, const Mesh& mesh,
+                 int substeps = 10);
+
+  std::string_view name() const override { return "first_order_hold"; }
+  void Linearize(const Eigen::VectorXd& z) override;
+  void EmitLinearizedDefects(const Eigen::VectorXd& zbar, int row_offset,
+                             EntrySink& sink,
+                             Eigen::Ref<Eigen::VectorXd> rhs) const override;
+  void Defects(const Eigen::VectorXd& z,
+               Eigen::Ref<Eigen::VectorXd> d) const override;
+
+ private:
+  struct Interval {
+    Eigen::VectorXd F;            // flow end state
+    Eigen::MatrixXd Phi, Bm, Bp;  // dF/dx_{i-1}, dF/du_{i-1}, dF/du_i
+    Eigen::VectorXd S;            // dF/dsigma
+  };
+  struct Work {
+    Eigen::VectorXd y, k1, k2, k3, k4, tmp, f, u;
+    Eigen::MatrixXd A, B;
+  };
+  // Augmented right-hand side (x, Phi, Bm, Bp, S) at fraction lam of the
+  // interval; variational part only when full.
+  void Rhs(int p, double sigma, double lam, ocp::ConstVectorRef um,
+           ocp::ConstVectorRef up, const Eigen::VectorXd& y,
+           Eigen::VectorXd& dy, bool full, Work& w) const;
+  void Propagate(int p, const Eigen::VectorXd& z, int i, bool full,
+                 Work& w) const;
+
+  int substeps_;
+  std::vector<std::vector<Interval>> iv_;
+  std::vector<Eigen::MatrixXi> pattern_Phi_, pattern_Bu_;
+  mutable std::vector<Work> work_;
+};
+
+}  // namespace vertiplan::transcription
