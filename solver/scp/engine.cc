@@ -120,6 +120,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   Eigen::VectorXd zbar = z0;
   Eigen::VectorXd zc(z0.size());
   Eigen::VectorXd defects(tr.num_defects());
+  Eigen::VectorXd path_rows(tr.num_path_rows());
   double r = 1.0;  // radius relative to options.radius_factor * baseline
   double merit_bar = 0.0;
   double cost_bar = 0.0;
@@ -134,6 +135,12 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
         (defects.array() * sub.defect_row_scale().array()).abs();
     *l1 = sd.sum();
     *maxdef = sd.size() ? sd.maxCoeff() : 0.0;
+    if (path_rows.size()) {
+      tr.PathRows(z, path_rows);
+      const Eigen::ArrayXd pv = path_rows.array().max(0.0);
+      *l1 += pv.sum();
+      *maxdef = std::max(*maxdef, pv.maxCoeff());
+    }
     res.timings.evaluate_s += Seconds(t0, Clock::now());
   };
 
@@ -241,8 +248,14 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       rec.rho = predicted > tiny ? actual / predicted
                                  : (actual >= -tiny ? 1.0 : -1.0);
       const bool defect_ok = maxdef_c <= options.defect_tolerance;
+      const bool flat = predicted <= options.merit_tolerance *
+                                         std::max(1.0, std::abs(merit_bar));
       rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
-      converged = rec.accepted && step_ok && defect_ok;
+      converged = rec.accepted && defect_ok && (step_ok || flat);
+      if (!rec.accepted && flat && maxdef_bar <= options.defect_tolerance) {
+        // The model sees no decrease left at the reference: stop there.
+        converged = true;
+      }
       if (!rec.accepted || rec.rho < options.rho1) {
         r *= options.shrink;
       } else if (rec.rho >= options.rho2) {

@@ -42,6 +42,9 @@ std::string Options::Validate(int num_phases) const {
   if (!(defect_tolerance > 0)) {
     return bad("defect_tolerance", defect_tolerance, "> 0");
   }
+  if (!(merit_tolerance >= 0)) {
+    return bad("merit_tolerance", merit_tolerance, ">= 0");
+  }
   if (!(rho0 <= rho1 && rho1 <= rho2)) {
     return bad("rho1", rho1, "need rho0 <= rho1 <= rho2");
   }

@@ -34,13 +34,16 @@ struct Options {
 
   // Robust mode.
   double virtual_control_weight = 1e3;  // on the scaled l1 defect
-  double defect_tolerance = 1e-6;       // max scaled |defect| to converge
-  double rho0 = 0.0;                    // below: reject the step and shrink
-  double rho1 = 0.25;                   // below: accept and shrink
-  double rho2 = 0.7;                    // above: accept and grow
-  double shrink = 0.5;                  // radius multipliers
+  double defect_tolerance = 1e-8;       // max scaled |defect| to converge
+  // Converged also when the model predicts less merit decrease than this
+  // (relative to the merit) and the defects are within tolerance.
+  double merit_tolerance = 1e-7;
+  double rho0 = 0.0;    // below: reject the step and shrink
+  double rho1 = 0.25;   // below: accept and shrink
+  double rho2 = 0.7;    // above: accept and grow
+  double shrink = 0.5;  // radius multipliers
   double grow = 2.0;
-  double min_radius_factor = 1e-3;  // below: give up (trust region collapsed)
+  double min_radius_factor = 1e-4;  // below: give up (trust region collapsed)
   double max_radius_factor = 1.0;   // never larger than the baseline box
   // Proximal term w * sum (xhat - xhat_bar)^2 over the scaled states of all
   // nodes (robust mode): damps drift along nearly flat cost directions,

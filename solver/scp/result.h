@@ -36,7 +36,8 @@ struct IterationRecord {
   double cost = 0.0;             // true cost at the candidate, physical
   double merit = 0.0;            // robust: cost/scale + weight * |defect|_1
   double virtual_control_l1 = 0.0;
-  double max_defect = 0.0;  // max scaled |nonlinear defect| at the candidate
+  // Max scaled |nonlinear defect| (and path-row violation) at the candidate.
+  double max_defect = 0.0;
   // Step sup |z^k - z^(k-1)| per state (max over phases) and per duration.
   Eigen::VectorXd step_state;
   Eigen::VectorXd step_duration;

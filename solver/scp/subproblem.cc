@@ -32,6 +32,8 @@ Subproblem::Subproblem(const transcription::Transcription& transcription,
       virtual_control_(options.mode == Mode::kRobust) {
   nz_ = tr_->num_variables();
   nv_ = virtual_control_ ? 2 * tr_->num_defects() : 0;
+  nw_ = virtual_control_ ? tr_->num_path_rows() : 0;
+  path_rhs_ = Eigen::VectorXd::Zero(tr_->num_path_rows());
   scale_ = tr_->variable_scale();
   const auto& lay = tr_->layout();
   defect_scale_.resize(tr_->num_defects());
@@ -101,7 +103,7 @@ void Subproblem::Assemble(const Eigen::VectorXd& zbar, double radius_factor) {
                                             : std::abs(tr_->Cost(zbar));
     if (!(cost_scale_ > 0.0) || !std::isfinite(cost_scale_)) cost_scale_ = 1.0;
   }
-  const int n = nz_ + nv_;
+  const int n = nz_ + nv_ + nw_;
   cursor_P_ = cursor_A_ = cursor_G_ = row_A_ = row_G_ = 0;
   if (!assembled_) {
     qp_.q = Eigen::VectorXd::Zero(n);
@@ -278,7 +280,27 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
     }
   }
   if (virtual_control_) {
-    for (int v = 0; v < nv_; ++v) bld.G(bld.InRow(0.0), nz_ + v, -1.0);
+    for (int v = 0; v < nv_ + nw_; ++v) bld.G(bld.InRow(0.0), nz_ + v, -1.0);
+  }
+  // Continuous-time path rows of the transcription (with a slack in robust
+  // mode).
+  if (tr_->num_path_rows() > 0) {
+    struct PathSink : transcription::EntrySink {
+      Builder* b;
+      const Eigen::VectorXd* s;
+      int row0;
+      void Add(int row, int col, double value) override {
+        b->G(row0 + row, col, value * (*s)[col]);
+      }
+    } sink;
+    sink.b = &bld;
+    sink.s = &scale_;
+    sink.row0 = row_G_;
+    tr_->EmitLinearizedPathRows(zbar, 0, sink, path_rhs_);
+    for (int r = 0; r < tr_->num_path_rows(); ++r) {
+      const int row = bld.InRow(path_rhs_[r]);
+      if (virtual_control_) bld.G(row, nz_ + nv_ + r, -1.0);
+    }
   }
   if (!assembled_) nonneg_rows_ = row_G_;
 
@@ -382,7 +404,7 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
     }
     qp_.q[cs] += ph.mayer.duration_weight * s[cs] / js;
   }
-  for (int v = 0; v < nv_; ++v) {
+  for (int v = 0; v < nv_ + nw_; ++v) {
     qp_.q[nz_ + v] = options_.virtual_control_weight;
   }
   proximal_constant_ = 0.0;
@@ -414,6 +436,7 @@ double Subproblem::VirtualControlL1(const Eigen::VectorXd& x) const {
   for (int r = 0; r < nv_ / 2; ++r) {
     sum += std::abs(x[nz_ + 2 * r] - x[nz_ + 2 * r + 1]);
   }
+  for (int r = 0; r < nw_; ++r) sum += std::max(0.0, x[nz_ + nv_ + r]);
   return sum;
 }
 

@@ -34,7 +34,7 @@ class Subproblem {
 
   // Physical decision vector from the conic primal.
   void Extract(const Eigen::VectorXd& x, Eigen::VectorXd& z) const;
-  // Sum of |virtual control| (scaled defect units).
+  // Sum of |virtual control| plus path-row slacks (scaled units).
   double VirtualControlL1(const Eigen::VectorXd& x) const;
   // 0.5 x'Px + q'x + constant: the subproblem's objective (scaled units).
   double Objective(const Eigen::VectorXd& x) const;
@@ -51,11 +51,12 @@ class Subproblem {
   bool virtual_control_;
   int nz_ = 0;
   int nv_ = 0;
+  int nw_ = 0;  // slacks of the transcription's path rows (robust mode)
   double cost_scale_ = 0.0;
   double proximal_constant_ = 0.0;
   bool assembled_ = false;
   conic::Problem qp_;
-  Eigen::VectorXd scale_, defect_scale_, defect_rhs_;
+  Eigen::VectorXd scale_, defect_scale_, defect_rhs_, path_rhs_;
   // Recorded entries: triplets at setup, their value slots afterwards.
   std::vector<Eigen::Triplet<double>> trip_P_, trip_A_, trip_G_;
   std::vector<int> slot_P_, slot_A_, slot_G_;

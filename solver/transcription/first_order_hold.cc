@@ -1,5 +1,7 @@
 #include "solver/transcription/first_order_hold.h"
 
+#include <cmath>
+
 namespace vertiplan::transcription {
 namespace {
 
@@ -19,77 +21,111 @@ Eigen::MatrixXi Closure(const Eigen::MatrixXi& a) {
 }  // namespace
 
 FirstOrderHold::FirstOrderHold(const ocp::MultiPhaseProblem& problem,
-                               const Mesh& mesh, int substeps)
-    : Transcription(problem, mesh), substeps_(std::max(1, substeps)) {
+                               const Mesh& mesh,
+                               const FirstOrderHoldOptions& options)
+    : Transcription(problem, mesh),
+      opt_(options),
+      substeps_(std::max(1, options.substeps)) {
   for (int p = 0; p < layout_.num_phases(); ++p) {
     const int nx = layout_.nx(p), nu = layout_.nu(p), n = layout_.num_nodes(p);
+    const int na = nxa(p);
     const Eigen::MatrixXi phi = Closure(pattern_A_[p]);
     pattern_Phi_.push_back(phi);
     pattern_Bu_.push_back(((phi * pattern_B_[p]).array() > 0).cast<int>());
-    Interval blank{Eigen::VectorXd::Zero(nx), Eigen::MatrixXd::Zero(nx, nx),
-                   Eigen::MatrixXd::Zero(nx, nu), Eigen::MatrixXd::Zero(nx, nu),
-                   Eigen::VectorXd::Zero(nx)};
+    Interval blank{Eigen::VectorXd::Zero(na), Eigen::MatrixXd::Zero(na, nx),
+                   Eigen::MatrixXd::Zero(na, nu), Eigen::MatrixXd::Zero(na, nu),
+                   Eigen::VectorXd::Zero(na)};
     iv_.emplace_back(n, blank);
-    const int ny = nx + nx * nx + 2 * nx * nu + nx;
+    path_offset_.push_back(num_path_rows_);
+    if (opt_.ctcs) num_path_rows_ += n - 1;
+    const int ny = na + na * nx + 2 * na * nu + na;
     Work w;
     for (auto* v : {&w.y, &w.k1, &w.k2, &w.k3, &w.k4, &w.tmp}) {
       *v = Eigen::VectorXd::Zero(ny);
     }
-    w.f = Eigen::VectorXd::Zero(nx);
+    w.f = Eigen::VectorXd::Zero(na);
     w.u = Eigen::VectorXd::Zero(nu);
-    w.A = Eigen::MatrixXd::Zero(nx, nx);
-    w.B = Eigen::MatrixXd::Zero(nx, nu);
+    w.A = Eigen::MatrixXd::Zero(na, nx);
+    w.B = Eigen::MatrixXd::Zero(na, nu);
     work_.push_back(std::move(w));
   }
 }
 
+// y = [x_aug (na), Phi (na x nx), Bm (na x nu), Bp (na x nu), S (na)], with
+// x_aug = [x; v] when ctcs. The violation v depends on x only, so its
+// sensitivities follow from the same variational equations with the extra
+// Jacobian row dv'/dx.
 void FirstOrderHold::Rhs(int p, double sigma, double lam,
                          ocp::ConstVectorRef um, ocp::ConstVectorRef up,
                          const Eigen::VectorXd& y, Eigen::VectorXd& dy,
                          bool full, Work& w) const {
   const ocp::Phase& ph = problem_->phases[p];
-  const int nx = layout_.nx(p), nu = layout_.nu(p);
+  const int nx = layout_.nx(p), nu = layout_.nu(p), na = nxa(p);
   w.u = (1.0 - lam) * um + lam * up;
-  if (!full) {
-    ph.model->Evaluate(y.head(nx), w.u, ph.parameters, dy.head(nx));
-    dy.head(nx) *= sigma;
-    return;
+  if (full) {
+    ph.model->Linearize(y.head(nx), w.u, ph.parameters, w.f.head(nx),
+                        w.A.topRows(nx), w.B.topRows(nx));
+  } else {
+    ph.model->Evaluate(y.head(nx), w.u, ph.parameters, w.f.head(nx));
   }
-  ph.model->Linearize(y.head(nx), w.u, ph.parameters, w.f, w.A, w.B);
-  dy.head(nx) = sigma * w.f;
-  int o = nx;
-  Eigen::Map<const Eigen::MatrixXd> Phi(y.data() + o, nx, nx);
-  Eigen::Map<Eigen::MatrixXd> dPhi(dy.data() + o, nx, nx);
-  dPhi.noalias() = sigma * w.A * Phi;
-  o += nx * nx;
-  Eigen::Map<const Eigen::MatrixXd> Bm(y.data() + o, nx, nu);
-  Eigen::Map<Eigen::MatrixXd> dBm(dy.data() + o, nx, nu);
-  dBm.noalias() = sigma * w.A * Bm;
+  if (opt_.ctcs) {
+    double v = 0.0;
+    w.A.row(nx).setZero();
+    w.B.row(nx).setZero();
+    const int s0 = layout_.state(p, 0);
+    for (int j = 0; j < nx; ++j) {
+      const double sc = scale_[s0 + j];
+      const double hi = (y[j] - ph.state_upper[j]) / sc;
+      const double lo = (ph.state_lower[j] - y[j]) / sc;
+      if (std::isfinite(hi) && hi > 0.0) {
+        v += hi * hi;
+        w.A(nx, j) += 2.0 * hi / sc;
+      }
+      if (std::isfinite(lo) && lo > 0.0) {
+        v += lo * lo;
+        w.A(nx, j) -= 2.0 * lo / sc;
+      }
+    }
+    w.f[nx] = v;
+  }
+  dy.head(na) = sigma * w.f;
+  if (!full) return;
+  int o = na;
+  Eigen::Map<const Eigen::MatrixXd> Phi(y.data() + o, na, nx);
+  Eigen::Map<Eigen::MatrixXd> dPhi(dy.data() + o, na, nx);
+  // Only the x rows of Phi feed back (v does not enter the dynamics).
+  dPhi.noalias() = sigma * w.A * Phi.topRows(nx);
+  o += na * nx;
+  Eigen::Map<const Eigen::MatrixXd> Bm(y.data() + o, na, nu);
+  Eigen::Map<Eigen::MatrixXd> dBm(dy.data() + o, na, nu);
+  dBm.noalias() = sigma * w.A * Bm.topRows(nx);
   dBm += (sigma * (1.0 - lam)) * w.B;
-  o += nx * nu;
-  Eigen::Map<const Eigen::MatrixXd> Bp(y.data() + o, nx, nu);
-  Eigen::Map<Eigen::MatrixXd> dBp(dy.data() + o, nx, nu);
-  dBp.noalias() = sigma * w.A * Bp;
+  o += na * nu;
+  Eigen::Map<const Eigen::MatrixXd> Bp(y.data() + o, na, nu);
+  Eigen::Map<Eigen::MatrixXd> dBp(dy.data() + o, na, nu);
+  dBp.noalias() = sigma * w.A * Bp.topRows(nx);
   dBp += (sigma * lam) * w.B;
-  o += nx * nu;
-  Eigen::Map<const Eigen::VectorXd> S(y.data() + o, nx);
-  Eigen::Map<Eigen::VectorXd> dS(dy.data() + o, nx);
-  dS.noalias() = sigma * w.A * S;
+  o += na * nu;
+  Eigen::Map<const Eigen::VectorXd> S(y.data() + o, na);
+  Eigen::Map<Eigen::VectorXd> dS(dy.data() + o, na);
+  dS.noalias() = sigma * w.A * S.head(nx);
   dS += w.f;
 }
 
 void FirstOrderHold::Propagate(int p, const Eigen::VectorXd& z, int i,
                                bool full, Work& w) const {
-  const int nx = layout_.nx(p), nu = layout_.nu(p);
+  const int nx = layout_.nx(p), nu = layout_.nu(p), na = nxa(p);
   const double sigma = z[layout_.duration(p)];
   const double dtau = mesh_.tau[p][i] - mesh_.tau[p][i - 1];
   const ocp::ConstVectorRef um = z.segment(layout_.control(p, i - 1), nu);
   const ocp::ConstVectorRef up = z.segment(layout_.control(p, i), nu);
-  const int ny = full ? static_cast<int>(w.y.size()) : nx;
+  const int ny = full ? static_cast<int>(w.y.size()) : na;
   w.y.setZero();
   w.y.head(nx) = z.segment(layout_.state(p, i - 1), nx);
   if (full) {
-    Eigen::Map<Eigen::MatrixXd>(w.y.data() + nx, nx, nx).setIdentity();
+    Eigen::Map<Eigen::MatrixXd>(w.y.data() + na, na, nx)
+        .topRows(nx)
+        .setIdentity();
   }
   const double h = dtau / substeps_;
   auto seg = [&](Eigen::VectorXd& v) { return v.head(ny); };
@@ -111,21 +147,21 @@ void FirstOrderHold::Propagate(int p, const Eigen::VectorXd& z, int i,
 
 void FirstOrderHold::Linearize(const Eigen::VectorXd& z) {
   for (int p = 0; p < layout_.num_phases(); ++p) {
-    const int nx = layout_.nx(p), nu = layout_.nu(p);
+    const int nx = layout_.nx(p), nu = layout_.nu(p), na = nxa(p);
     Work& w = work_[p];
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, true, w);
       Interval& d = iv_[p][i];
       int o = 0;
-      d.F = w.y.segment(o, nx);
-      o += nx;
-      d.Phi = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, nx, nx);
-      o += nx * nx;
-      d.Bm = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, nx, nu);
-      o += nx * nu;
-      d.Bp = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, nx, nu);
-      o += nx * nu;
-      d.S = w.y.segment(o, nx);
+      d.F = w.y.segment(o, na);
+      o += na;
+      d.Phi = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, na, nx);
+      o += na * nx;
+      d.Bm = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, na, nu);
+      o += na * nu;
+      d.Bp = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, na, nu);
+      o += na * nu;
+      d.S = w.y.segment(o, na);
     }
   }
 }
@@ -168,6 +204,38 @@ void FirstOrderHold::EmitLinearizedDefects(
   }
 }
 
+void FirstOrderHold::EmitLinearizedPathRows(
+    const Eigen::VectorXd& zbar, int row_offset, EntrySink& sink,
+    Eigen::Ref<Eigen::VectorXd> rhs) const {
+  if (!opt_.ctcs) return;
+  const double k = opt_.ctcs_row_scale;
+  for (int p = 0; p < layout_.num_phases(); ++p) {
+    const int nx = layout_.nx(p), nu = layout_.nu(p);
+    const int ds = layout_.duration(p);
+    for (int i = 1; i < layout_.num_nodes(p); ++i) {
+      const Interval& d = iv_[p][i];
+      const int xm = layout_.state(p, i - 1);
+      const int um = layout_.control(p, i - 1), up = layout_.control(p, i);
+      const int row = row_offset + path_row(p, i);
+      // k (v + dv (z - zbar) - eps) <= 0, all sensitivities kept (the
+      // pattern is fixed: zeros are emitted as such).
+      double b = k * (opt_.ctcs_epsilon - d.F[nx] + d.S[nx] * zbar[ds]);
+      for (int c = 0; c < nx; ++c) {
+        sink.Add(row, xm + c, k * d.Phi(nx, c));
+        b += k * d.Phi(nx, c) * zbar[xm + c];
+      }
+      for (int c = 0; c < nu; ++c) {
+        sink.Add(row, um + c, k * d.Bm(nx, c));
+        b += k * d.Bm(nx, c) * zbar[um + c];
+        sink.Add(row, up + c, k * d.Bp(nx, c));
+        b += k * d.Bp(nx, c) * zbar[up + c];
+      }
+      sink.Add(row, ds, k * d.S[nx]);
+      rhs[row - row_offset] = b;
+    }
+  }
+}
+
 void FirstOrderHold::Defects(const Eigen::VectorXd& z,
                              Eigen::Ref<Eigen::VectorXd> d) const {
   for (int p = 0; p < layout_.num_phases(); ++p) {
@@ -177,6 +245,19 @@ void FirstOrderHold::Defects(const Eigen::VectorXd& z,
       Propagate(p, z, i, false, w);
       d.segment(defect_row(p, i), nx) =
           z.segment(layout_.state(p, i), nx) - w.y.head(nx);
+    }
+  }
+}
+
+void FirstOrderHold::PathRows(const Eigen::VectorXd& z,
+                              Eigen::Ref<Eigen::VectorXd> g) const {
+  if (!opt_.ctcs) return;
+  for (int p = 0; p < layout_.num_phases(); ++p) {
+    const int nx = layout_.nx(p);
+    Work& w = work_[p];
+    for (int i = 1; i < layout_.num_nodes(p); ++i) {
+      Propagate(p, z, i, false, w);
+      g[path_row(p, i)] = opt_.ctcs_row_scale * (w.y[nx] - opt_.ctcs_epsilon);
     }
   }
 }

@@ -15,10 +15,22 @@ namespace vertiplan::transcription {
 // dF/dsigma alongside. Integration: classical RK4 with `substeps` steps per
 // interval. The plan then flies as planned (up to the defect tolerance),
 // which trapezoidal collocation on long intervals does not.
+//
+// Continuous-time state bounds (when ctcs): one more integrated quantity per
+// interval, v = int sum max(0, g)^2 dt over the scaled box-bound violations
+// g of the states, and one path row per interval, v <= epsilon, so bounds
+// hold between the nodes too and not only at them.
+struct FirstOrderHoldOptions {
+  int substeps = 10;
+  bool ctcs = true;
+  double ctcs_epsilon = 1e-10;  // s (violations scaled by the state scale)
+  double ctcs_row_scale = 1e4;  // path rows are row_scale * (v - epsilon)
+};
+
 class FirstOrderHold final : public Transcription {
  public:
   FirstOrderHold(const ocp::MultiPhaseProblem& problem, const Mesh& mesh,
-                 int substeps = 10);
+                 const FirstOrderHoldOptions& options = {});
 
   std::string_view name() const override { return "first_order_hold"; }
   void Linearize(const Eigen::VectorXd& z) override;
@@ -27,6 +39,12 @@ class FirstOrderHold final : public Transcription {
                              Eigen::Ref<Eigen::VectorXd> rhs) const override;
   void Defects(const Eigen::VectorXd& z,
                Eigen::Ref<Eigen::VectorXd> d) const override;
+  int num_path_rows() const override { return num_path_rows_; }
+  void EmitLinearizedPathRows(const Eigen::VectorXd& zbar, int row_offset,
+                              EntrySink& sink,
+                              Eigen::Ref<Eigen::VectorXd> rhs) const override;
+  void PathRows(const Eigen::VectorXd& z,
+                Eigen::Ref<Eigen::VectorXd> g) const override;
 
  private:
   struct Interval {
@@ -46,7 +64,13 @@ class FirstOrderHold final : public Transcription {
   void Propagate(int p, const Eigen::VectorXd& z, int i, bool full,
                  Work& w) const;
 
+  int nxa(int p) const { return layout_.nx(p) + (opt_.ctcs ? 1 : 0); }
+  int path_row(int p, int i) const { return path_offset_[p] + i - 1; }
+
+  FirstOrderHoldOptions opt_;
   int substeps_;
+  int num_path_rows_ = 0;
+  std::vector<int> path_offset_;
   std::vector<std::vector<Interval>> iv_;
   std::vector<Eigen::MatrixXi> pattern_Phi_, pattern_Bu_;
   mutable std::vector<Work> work_;

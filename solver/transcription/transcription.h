@@ -54,6 +54,17 @@ class Transcription {
   virtual void Defects(const Eigen::VectorXd& z,
                        Eigen::Ref<Eigen::VectorXd> d) const = 0;
 
+  // Continuous-time path constraint rows (one per interval, 0 if the
+  // transcription has none): linearised  sum coeff * z <= rhs  (emitted as
+  // for the defects, rows row_offset + path_row(p, i)), and the nonlinear
+  // row values (<= 0 when satisfied) at z.
+  virtual int num_path_rows() const { return 0; }
+  virtual void EmitLinearizedPathRows(const Eigen::VectorXd& zbar,
+                                      int row_offset, EntrySink& sink,
+                                      Eigen::Ref<Eigen::VectorXd> rhs) const {}
+  virtual void PathRows(const Eigen::VectorXd& z,
+                        Eigen::Ref<Eigen::VectorXd> g) const {}
+
   // Integral over tau in [0, 1] of the running cost of phase p (0 without).
   double RunningIntegral(const Eigen::VectorXd& z, int p) const;
   // Cost = sum_p sigma_p * RunningIntegral(p) + Mayer terms.
