@@ -21,9 +21,9 @@ namespace vertiplan::transcription {
 // g of the states, and one path row per interval, v <= epsilon, so bounds
 // hold between the nodes too and not only at them.
 struct FirstOrderHoldOptions {
-  int substeps = 10;
+  int substeps = 16;
   bool ctcs = true;
-  double ctcs_epsilon = 1e-10;  // s (violations scaled by the state scale)
+  double ctcs_epsilon = 1e-12;  // s (violations scaled by the state scale)
   double ctcs_row_scale = 1e4;  // path rows are row_scale * (v - epsilon)
 };
 

@@ -53,8 +53,7 @@ OptimalityReport CheckOptimality(const Problem& pr, const Solution& sol) {
   Eigen::VectorXd g = P * x + pr.q;
   if (pr.A.rows() > 0) g += pr.A.transpose() * sol.y;
   if (pr.G.rows() > 0) g += pr.G.transpose() * sol.z;
-  r.dual = inf(g) / std::max(1.0, inf(pr.q) + inf(x) + inf(sol.y) +
-                                      inf(sol.z));
+  r.dual = inf(g) / std::max(1.0, inf(pr.q) + inf(x) + inf(sol.y) + inf(sol.z));
   r.s_violation = ConeViolation(pr.cones, sol.s);
   r.z_violation = ConeViolation(pr.cones, sol.z);
   r.objective = 0.5 * x.dot(P * x) + pr.q.dot(x) + pr.objective_constant;

@@ -21,7 +21,8 @@ struct OptimalityReport {
 OptimalityReport CheckOptimality(const Problem& pr, const Solution& sol);
 
 // Farkas certificate (y, z): A'y + G'z = 0, z in K, b'y + h'z < 0.
-// Returns "" when ||A'y + G'z||_inf / max(1, ||(y, z)||_inf) <= tol |b'y + h'z|.
+// Returns "" when ||A'y + G'z||_inf / max(1, ||(y, z)||_inf) <= tol |b'y +
+// h'z|.
 std::string CheckPrimalCertificate(const Problem& pr, const Solution& sol,
                                    double tol);
 // Ray x: Px = 0, Ax = 0, Gx in -K, q'x < 0 (all to tol |q'x| after
