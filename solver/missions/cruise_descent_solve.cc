@@ -36,8 +36,8 @@ CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
   const CruiseDescentSetup setup = BuildCruiseDescent(spec);
   std::unique_ptr<transcription::Transcription> tr;
   if (out.transcription == TranscriptionKind::kTrapezoidal) {
-    tr = std::make_unique<transcription::Trapezoidal>(setup.problem,
-                                                      setup.mesh);
+    tr =
+        std::make_unique<transcription::Trapezoidal>(setup.problem, setup.mesh);
   } else {
     tr = std::make_unique<transcription::FirstOrderHold>(setup.problem,
                                                          setup.mesh);

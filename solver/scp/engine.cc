@@ -252,7 +252,14 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
                                          std::max(1.0, std::abs(merit_bar));
       rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
       converged = rec.accepted && defect_ok && (step_ok || flat);
-      if (!rec.accepted && flat && maxdef_bar <= options.defect_tolerance) {
+      if (predicted < -tiny) {
+        // The reference violates the convex constraints (e.g. a guess off
+        // its boundary conditions): any subproblem solution is progress.
+        rec.accepted = true;
+        rec.rho = 1.0;
+        converged = false;
+      } else if (!rec.accepted && flat &&
+                 maxdef_bar <= options.defect_tolerance) {
         // The model sees no decrease left at the reference: stop there.
         converged = true;
       }

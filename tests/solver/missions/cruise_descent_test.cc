@@ -1,0 +1,151 @@
+#include "solver/missions/cruise_descent.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/missions/cruise_descent_solve.h"
+#include "solver/transcription/first_order_hold.h"
+
+namespace vertiplan::missions {
+namespace {
+
+CruiseDescentSpec Spec(int scenario, Convexification c) {
+  CruiseDescentSpec s = scenario == 1 ? CruiseDescentSpec::Scenario1()
+                                      : CruiseDescentSpec::Scenario2();
+  s.convexification = c;
+  return s;
+}
+
+TEST(CruiseDescentSpec, ValidateNamesTheField) {
+  CruiseDescentSpec s;
+  EXPECT_EQ(s.Validate(), "");
+  s.rta_s = 100.0;  // 20.5 km in 100 s is above v_max
+  EXPECT_NE(s.Validate().find("rta_s"), std::string::npos);
+  s = {};
+  s.thrust_max_n = 2000.0;  // cannot hover
+  EXPECT_NE(s.Validate().find("thrust_max_n"), std::string::npos);
+  s = {};
+  s.vehicle.mass_kg = 0.0;
+  EXPECT_NE(s.Validate().find("vehicle.mass_kg"), std::string::npos);
+}
+
+TEST(CruiseDescent, BuildsTheTwoPhaseProblemOfThePaper) {
+  for (auto c : {Convexification::kRelaxed, Convexification::kQuadratic}) {
+    const CruiseDescentSetup s = BuildCruiseDescent(Spec(2, c));
+    ASSERT_EQ(s.problem.Validate(), "");
+    ASSERT_EQ(s.guess.Validate(s.problem), "");
+    EXPECT_EQ(s.problem.num_phases(), 2);
+    EXPECT_EQ(s.mesh.num_nodes(0), 51);
+    EXPECT_EQ(s.mesh.num_nodes(1), 71);
+    EXPECT_EQ(s.problem.phases[0].num_controls(),
+              c == Convexification::kRelaxed ? 3 : 2);
+    // The guess meets the boundary conditions and the arrival time.
+    EXPECT_NEAR(s.guess.phases[1].end_time(), 1500.0, 1e-9);
+    EXPECT_NEAR(s.guess.phases[0].x(0, 50), 10000.0, 1e-6);
+    EXPECT_NEAR(s.guess.phases[1].x(1, 70), 0.0, 1e-6);
+    EXPECT_NEAR(s.guess.phases[0].x(2, 0), 13.83, 1e-12);
+  }
+}
+
+// Regression of both scenarios, both convexifications, robust mode: the
+// objective (J = int 1/2 T^2 dt) and the iteration counts, with passing
+// certificates (re-integration) and a lossless relaxation.
+struct Reference {
+  int scenario;
+  Convexification conv;
+  double cost;
+  int iterations;
+};
+
+class RobustRegression : public ::testing::TestWithParam<Reference> {};
+
+TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
+  const Reference ref = GetParam();
+  const CruiseDescentOutcome out =
+      SolveCruiseDescent(Spec(ref.scenario, ref.conv), {});
+  ASSERT_EQ(out.scp.status, scp::Status::kConverged) << out.scp.message;
+  EXPECT_EQ(out.transcription, TranscriptionKind::kFirstOrderHold);
+  EXPECT_NEAR(out.scp.cost / ref.cost, 1.0, 2e-6);
+  EXPECT_NEAR(out.scp.iterations, ref.iterations, 4);
+  EXPECT_TRUE(out.certified) << out.certificate.message;
+  EXPECT_LT(out.terminal_position_error_m, 1.0);
+  EXPECT_LT(out.terminal_velocity_error_mps, 0.1);
+  EXPECT_LE(out.certificate.max_bound_violation_rel, 1e-6);
+  EXPECT_TRUE(out.relaxation_lossless) << out.relaxation_gap;
+  // The trapezoidal integral of T^2 is twice the cost for Problem 5, and
+  // equal to it up to the relaxation gap for Problem 4.
+  EXPECT_NEAR(out.thrust_squared_integral / (2.0 * out.scp.cost), 1.0, 1e-6);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BothScenarios, RobustRegression,
+    ::testing::Values(
+        Reference{1, Convexification::kQuadratic, 4.217686547e9, 34},
+        Reference{1, Convexification::kRelaxed, 4.217686548e9, 32},
+        Reference{2, Convexification::kQuadratic, 4.198305468e9, 31},
+        Reference{2, Convexification::kRelaxed, 4.198305508e9, 30}));
+
+// The paper's method as published (fixed box, trapezoid, test (65)): the
+// iterates settle into a two-cycle with dz pinned at delta_z = 5 m, and the
+// result says so instead of claiming convergence.
+class PaperTwoCycle : public ::testing::TestWithParam<int> {};
+
+TEST_P(PaperTwoCycle, ReportsNonConvergenceTruthfully) {
+  CruiseDescentSolveOptions o;
+  o.mode = scp::Mode::kPaper;
+  o.max_iterations = 30;
+  const CruiseDescentOutcome out =
+      SolveCruiseDescent(Spec(GetParam(), Convexification::kQuadratic), o);
+  EXPECT_EQ(out.scp.status, scp::Status::kMaxIterations);
+  EXPECT_EQ(out.transcription, TranscriptionKind::kTrapezoidal);
+  const auto& h = out.scp.history;
+  ASSERT_EQ(h.size(), 30u);
+  const double j1 = h[28].cost, j2 = h[29].cost, j0 = h[27].cost;
+  EXPECT_LT(std::abs(j2 - j0), 0.05 * std::abs(j2 - j1));  // period two
+  EXPECT_GT(std::abs(j2 - j1), 1e-6 * j2);
+  EXPECT_NEAR(h[29].step_state[1], 5.0, 1e-6);  // dz pinned at delta_z
+  EXPECT_GT(h[29].trust_region_active_state[1], 0);
+  // The trapezoidal plan does not fly as planned over 25 minutes.
+  EXPECT_FALSE(out.certified);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothScenarios, PaperTwoCycle, ::testing::Values(1, 2));
+
+// Relaxation tightness: when u3 is forced above the thrust the dynamics need
+// (Assumption 1 broken on purpose), u1^2 + u2^2 < u3 and the gap is seen.
+TEST(CruiseDescent, RelaxationGapDetectsALossyRelaxation) {
+  CruiseDescentSpec spec = Spec(2, Convexification::kRelaxed);
+  spec.cruise_segments = 10;
+  spec.descent_segments = 10;
+  CruiseDescentSetup s = BuildCruiseDescent(spec);
+  const double floor = 0.6 * spec.thrust_max_n;
+  for (auto& ph : s.problem.phases) ph.control_lower[2] = floor * floor;
+  transcription::FirstOrderHold tr(s.problem, s.mesh);
+  scp::Options o;
+  o.trust_region_state = s.trust_region_state;
+  o.trust_region_duration = s.trust_region_duration;
+  o.tolerance_state = s.tolerance_state;
+  o.tolerance_duration = s.tolerance_duration;
+  Eigen::VectorXd z0 = tr.FromTrajectory(s.guess);
+  for (int p = 0; p < 2; ++p) {
+    for (int k = 0; k < tr.layout().num_nodes(p); ++k) {
+      z0[tr.layout().control(p, k) + 2] = floor * floor;
+    }
+  }
+  const scp::Result r = scp::Solve(tr, z0, o);
+  ASSERT_TRUE(scp::HasIterate(r.status)) << r.message;
+  const double gap = RelaxationGap(r.trajectory, spec.thrust_max_n);
+  const double weight = spec.vehicle.mass_kg * spec.vehicle.gravity_mps2;
+  // Cruise near hover: gap about (floor^2 - (m g)^2) / Tmax^2.
+  EXPECT_GT(gap, 0.5 * (floor * floor - weight * weight) /
+                     (spec.thrust_max_n * spec.thrust_max_n));
+  // Unforced, the same mesh gives a lossless relaxation.
+  CruiseDescentSetup s2 = BuildCruiseDescent(spec);
+  transcription::FirstOrderHold tr2(s2.problem, s2.mesh);
+  const scp::Result r2 = scp::Solve(tr2, tr2.FromTrajectory(s2.guess), o);
+  EXPECT_LT(RelaxationGap(r2.trajectory, spec.thrust_max_n), 1e-6);
+}
+
+}  // namespace
+}  // namespace vertiplan::missions

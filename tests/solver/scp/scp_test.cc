@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "solver/missions/cruise_descent.h"
+#include "solver/scp/engine.h"
+#include "solver/scp/subproblem.h"
+#include "solver/transcription/first_order_hold.h"
+#include "solver/transcription/trapezoidal.h"
+#include "tests/solver/transcription/linear_model.h"
+
+namespace vertiplan::scp {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Double integrator, min 1/2 int u^2 from (0, 0) to (1, 0) in 1 s.
+ocp::MultiPhaseProblem DoubleIntegrator() {
+  const double inf = std::numeric_limits<double>::infinity();
+  MatrixXd A(2, 2), B(2, 1);
+  A << 0, 1, 0, 0;
+  B << 0, 1;
+  ocp::MultiPhaseProblem prob;
+  ocp::Phase ph;
+  ph.name = "only";
+  ph.model = std::make_shared<testing::LinearModel>(A, B);
+  ph.parameters = VectorXd(0);
+  ph.duration = ocp::Duration::Fixed(1.0);
+  ph.initial = ocp::BoundaryCondition::Fixed(VectorXd::Zero(2));
+  ph.final = ocp::BoundaryCondition::Fixed(Eigen::Vector2d(1.0, 0.0));
+  ph.state_lower = VectorXd::Constant(2, -inf);
+  ph.state_upper = VectorXd::Constant(2, inf);
+  ph.control_lower = VectorXd::Constant(1, -inf);
+  ph.control_upper = VectorXd::Constant(1, inf);
+  ocp::QuadraticForm q{MatrixXd::Zero(3, 3), VectorXd::Zero(3), 0.0};
+  q.W(2, 2) = 1.0;
+  ph.running_cost = std::make_shared<ocp::QuadraticRunningCost>(q);
+  prob.phases.push_back(ph);
+  return prob;
+}
+
+Options LooseOptions(Mode mode) {
+  Options o;
+  o.mode = mode;
+  o.max_iterations = 10;
+  o.trust_region_state = {VectorXd::Constant(2, 1e3)};
+  o.trust_region_duration = {1.0};
+  o.tolerance_state = {VectorXd::Constant(2, 1e-9)};
+  o.tolerance_duration = {1e-9};
+  return o;
+}
+
+template <class T>
+void SolvesLinearProblemInOneStep(Mode mode, int max_iterations) {
+  const auto prob = DoubleIntegrator();
+  T tr(prob, transcription::Mesh::Uniform({20}));
+  const VectorXd z0 = VectorXd::Zero(tr.num_variables()).eval();
+  VectorXd z = z0;
+  z[tr.layout().duration(0)] = 1.0;
+  const Result r = Solve(tr, z, LooseOptions(mode));
+  ASSERT_EQ(r.status, Status::kConverged) << r.message;
+  // The first subproblem is exact; the second only confirms (zero step). In
+  // robust mode the proximal term takes a few more.
+  EXPECT_LE(r.iterations, max_iterations);
+  EXPECT_LT(r.history.back().step_state.maxCoeff(), 1e-6);
+  const auto& lay = tr.layout();
+  const int last = lay.num_nodes(0) - 1;
+  EXPECT_NEAR(r.z[lay.state(0, last)], 1.0, 1e-7);
+  EXPECT_LT(r.max_defect, 1e-7);
+  // Optimal control of the continuous problem: u = 6 - 12 t (the trapezoid
+  // cost quadrature moves the end nodes a little).
+  for (int k = 1; k < last; ++k) {
+    const double t = tr.mesh().tau[0][k];
+    EXPECT_NEAR(r.z[lay.control(0, k)], 6.0 - 12.0 * t, 0.1) << k;
+  }
+  EXPECT_NEAR(r.cost, 6.0, 0.1);  // 1/2 int (6 - 12t)^2 dt = 6
+}
+
+TEST(Scp, LinearDynamicsConvergeAfterOneSubproblemPaperTrapezoidal) {
+  SolvesLinearProblemInOneStep<transcription::Trapezoidal>(Mode::kPaper, 2);
+}
+TEST(Scp, LinearDynamicsConvergeAfterOneSubproblemRobustFoh) {
+  SolvesLinearProblemInOneStep<transcription::FirstOrderHold>(Mode::kRobust, 5);
+}
+
+TEST(Scp, InvalidOptionsAreReportedNotThrown) {
+  const auto prob = DoubleIntegrator();
+  transcription::Trapezoidal tr(prob, transcription::Mesh::Uniform({4}));
+  Options o = LooseOptions(Mode::kRobust);
+  o.shrink = 2.0;
+  const Result r = Solve(tr, VectorXd::Ones(tr.num_variables()), o);
+  EXPECT_EQ(r.status, Status::kInvalidInput);
+  EXPECT_NE(r.message.find("shrink"), std::string::npos) << r.message;
+  const Result r2 = Solve(tr, VectorXd::Ones(3), LooseOptions(Mode::kPaper));
+  EXPECT_EQ(r2.status, Status::kInvalidInput);
+  EXPECT_FALSE(HasIterate(r2.status));
+}
+
+TEST(Scp, CancellationIsPolledEveryIteration) {
+  const auto spec = missions::CruiseDescentSpec::Scenario1();
+  const auto setup = missions::BuildCruiseDescent(spec);
+  transcription::Trapezoidal tr(setup.problem, setup.mesh);
+  Options o;
+  o.mode = Mode::kPaper;
+  o.trust_region_state = setup.trust_region_state;
+  o.trust_region_duration = setup.trust_region_duration;
+  o.tolerance_state = setup.tolerance_state;
+  o.tolerance_duration = setup.tolerance_duration;
+  int seen = 0;
+  Control c;
+  c.on_iteration = [&](const IterationRecord&) { ++seen; };
+  c.should_cancel = [&] { return seen >= 2; };
+  const Result r = Solve(tr, tr.FromTrajectory(setup.guess), o, c);
+  EXPECT_EQ(r.status, Status::kCancelled);
+  EXPECT_EQ(r.history.size(), 2u);
+  EXPECT_TRUE(HasIterate(r.status));
+  Control late;
+  late.deadline = std::chrono::steady_clock::now();
+  EXPECT_EQ(Solve(tr, tr.FromTrajectory(setup.guess), o, late).status,
+            Status::kDeadline);
+}
+
+// In-place updates give the same data as a fresh assembly at the new point.
+TEST(Subproblem, UpdateInPlaceEqualsFreshAssembly) {
+  const auto setup =
+      missions::BuildCruiseDescent(missions::CruiseDescentSpec::Scenario2());
+  transcription::FirstOrderHold tr(setup.problem, setup.mesh);
+  Options o;
+  o.trust_region_state = setup.trust_region_state;
+  o.trust_region_duration = setup.trust_region_duration;
+  o.tolerance_state = setup.tolerance_state;
+  o.tolerance_duration = setup.tolerance_duration;
+  const VectorXd z0 = tr.FromTrajectory(setup.guess);
+  VectorXd z1 = z0;
+  z1 += 0.001 * tr.variable_scale();
+  Subproblem updated(tr, o), fresh(tr, o);
+  tr.Linearize(z0);
+  updated.Assemble(z0, 1.0);
+  const long nnz = updated.problem().A.nonZeros();
+  tr.Linearize(z1);
+  updated.Assemble(z1, 0.5);
+  fresh.Assemble(z0, 1.0);  // same cost scale as `updated`
+  fresh.Assemble(z1, 0.5);
+  const auto& a = updated.problem();
+  const auto& b = fresh.problem();
+  EXPECT_EQ(a.A.nonZeros(), nnz);
+  EXPECT_LT((MatrixXd(a.A) - MatrixXd(b.A)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((MatrixXd(a.G) - MatrixXd(b.G)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((MatrixXd(a.P) - MatrixXd(b.P)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((a.b - b.b).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((a.h - b.h).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((a.q - b.q).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(a.Validate(), "");
+  // And they changed: the reference moved.
+  Subproblem at0(tr, o);
+  tr.Linearize(z0);
+  at0.Assemble(z0, 1.0);
+  EXPECT_GT((at0.problem().h - a.h).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+}  // namespace
+}  // namespace vertiplan::scp
