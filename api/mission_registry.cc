@@ -1,5 +1,7 @@
 #include "api/mission_registry.h"
 
+#include "api/missions/cruise_descent.h"
+
 namespace vertiplan::api {
 namespace {
 
@@ -7,6 +9,7 @@ namespace {
 const std::vector<std::unique_ptr<MissionHandler>>& Handlers() {
   static const auto* handlers = [] {
     auto* v = new std::vector<std::unique_ptr<MissionHandler>>();
+    v->push_back(std::make_unique<CruiseDescentHandler>());
     return v;
   }();
   return *handlers;
