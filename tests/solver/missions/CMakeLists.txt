@@ -1,2 +1,4 @@
 vertiplan_add_gtest(NAME scp_missions_test SOURCES cruise_descent_test.cc
   LIBS vertiplan_solver TIMEOUT 600)
+vertiplan_add_gtest(NAME scp_cruise_descent_handler_test
+  SOURCES cruise_descent_handler_test.cc LIBS vertiplan_api)

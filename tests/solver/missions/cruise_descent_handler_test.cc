@@ -1,0 +1,105 @@
+#include "api/missions/cruise_descent.h"
+
+#include <gtest/gtest.h>
+
+#include "api/mission_registry.h"
+
+namespace vertiplan::api {
+namespace {
+
+using nlohmann::json;
+
+json Request(json mission, json solver = json::object()) {
+  mission["kind"] = "cruise_descent";
+  return {{"site_id", "a"},
+          {"vehicle", "ehang184"},
+          {"mission", mission},
+          {"solver", solver}};
+}
+
+PlanRequest Decoded(const json& j) {
+  PlanRequest r;
+  r.request_id = "t";
+  r.mission_kind = "cruise_descent";
+  r.mission = j["mission"];
+  json extra = j["solver"];
+  if (extra.contains("method")) {
+    r.solver.method = extra["method"] == "nlp" ? Method::kNlp : Method::kScp;
+    extra.erase("method");
+  }
+  r.solver.extra = extra;
+  return r;
+}
+
+TEST(CruiseDescentHandler, IsRegistered) {
+  const MissionHandler* h = FindMissionHandler("cruise_descent");
+  ASSERT_NE(h, nullptr);
+  EXPECT_TRUE(h->Describe().contains("convexification"));
+}
+
+TEST(CruiseDescentHandler, ValidationGivesAbsolutePointers) {
+  CruiseDescentHandler h;
+  ValidationErrors e;
+  h.Validate(Request({{"rta_s", -3},
+                      {"vehicle", {{"mass_kg", "heavy"}}},
+                      {"convexification", "cubic"},
+                      {"bogus", 1}},
+                     {{"mode", "fast"}}),
+             &e);
+  std::set<std::string> ptrs;
+  for (const auto& x : e) ptrs.insert(x.pointer + " " + x.code);
+  EXPECT_TRUE(ptrs.count("/mission/rta_s out_of_range"));
+  EXPECT_TRUE(ptrs.count("/mission/vehicle/mass_kg wrong_type"));
+  EXPECT_TRUE(ptrs.count("/mission/convexification invalid_value"));
+  EXPECT_TRUE(ptrs.count("/mission/bogus unknown_field"));
+  EXPECT_TRUE(ptrs.count("/solver/mode invalid_value"));
+  e.clear();
+  // Individually valid, together infeasible: 20.5 km in 600 s.
+  h.Validate(Request({{"rta_s", 600}}), &e);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].pointer, "/mission");
+  EXPECT_EQ(e[0].code, "infeasible_input");
+  e.clear();
+  h.Validate(Request({{"scenario", 2}}), &e);
+  EXPECT_TRUE(e.empty());
+}
+
+TEST(CruiseDescentHandler, NlpIsNotImplementedYet) {
+  CruiseDescentHandler h;
+  const PlanResponse r = h.Solve(Decoded(Request({}, {{"method", "nlp"}})), {});
+  EXPECT_EQ(r.status, PlanStatus::kNotImplemented);
+  EXPECT_NE(r.message.find("nlp"), std::string::npos);
+}
+
+TEST(CruiseDescentHandler, SolvesCertifiesAndReportsProgress) {
+  CruiseDescentHandler h;
+  int progress = 0;
+  SolveControl c;
+  c.on_progress = [&](const Progress&) { ++progress; };
+  const PlanResponse r = h.Solve(
+      Decoded(Request(
+          {{"scenario", 2}, {"segments", {{"cruise", 20}, {"descent", 20}}}})),
+      c);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  EXPECT_EQ(r.certificate["passed"], true);
+  EXPECT_LT(r.certificate["terminal_position_error_m"].get<double>(), 1.0);
+  EXPECT_EQ(r.trajectory["phases"].size(), 2u);
+  EXPECT_EQ(r.trajectory["phases"][1]["T"].size(), 21u);
+  const int iters = r.report["iterations"];
+  EXPECT_EQ(static_cast<int>(r.report["history"].size()), iters);
+  EXPECT_EQ(progress, iters);
+  EXPECT_TRUE(r.report["history"][0]["step"].contains("z"));
+  EXPECT_TRUE(r.report["timings_s"].contains("conic_solve"));
+}
+
+TEST(CruiseDescentHandler, CancelledSolveSaysSo) {
+  CruiseDescentHandler h;
+  SolveControl c;
+  c.should_cancel = [] { return true; };
+  const PlanResponse r = h.Solve(Decoded(Request({})), c);
+  EXPECT_EQ(r.status, PlanStatus::kCancelled);
+  EXPECT_EQ(r.certificate["passed"], false);
+}
+
+}  // namespace
+}  // namespace vertiplan::api
