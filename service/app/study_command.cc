@@ -30,6 +30,7 @@ struct Common {
   std::string mode = "both";  // paper | robust | both
   std::string convexification = "quadratic";
   std::string json_path;
+  int max_iterations = 50;
 };
 
 struct Sweep {
@@ -104,6 +105,7 @@ int RunTrustRegion(const Sweep& a) {
     for (double f : a.values) {
       CruiseDescentSolveOptions o;
       o.mode = m;
+      o.max_iterations = a.c.max_iterations;
       o.radius_factor = f;
       double secs = 0.0;
       const auto out = Timed(BaseSpec(a.c), o, &secs);
@@ -144,6 +146,7 @@ int RunTolerance(const Sweep& a, int repeats) {
     for (double tol : a.values) {
       CruiseDescentSolveOptions o;
       o.mode = m;
+      o.max_iterations = a.c.max_iterations;
       o.tolerance = tol;
       std::vector<double> ts;
       CruiseDescentOutcome out;
@@ -198,6 +201,7 @@ int RunMonteCarlo(const MonteCarlo& a) {
         s.vehicle.mass_kg *= fm;
         CruiseDescentSolveOptions o;
         o.mode = m;
+        o.max_iterations = a.c.max_iterations;
         double secs = 0.0;
         const auto out = Timed(s, o, &secs);
         const bool c = out.scp.status == scp::Status::kConverged;
@@ -244,6 +248,8 @@ void AddCommon(CLI::App* s, Common* c) {
                 "quadratic (Problem 5) or relaxed (Problem 4)")
       ->check(CLI::IsMember({"quadratic", "relaxed"}));
   s->add_option("--json", c->json_path, "also write the rows as JSON");
+  s->add_option("--max-iterations", c->max_iterations, "SCP iteration limit")
+      ->check(CLI::Range(1, 10000));
 }
 
 }  // namespace
