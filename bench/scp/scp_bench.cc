@@ -5,7 +5,13 @@
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <memory>
+
+#include "bench/scp/ipopt_conic.h"
+#include "solver/conic/solver.h"
 #include "solver/missions/cruise_descent_solve.h"
+#include "solver/scp/subproblem.h"
+#include "solver/transcription/first_order_hold.h"
 
 namespace {
 
@@ -69,6 +75,74 @@ BENCHMARK(BM_Scenario1Relaxed)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scenario2Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scenario2Relaxed)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scenario1QuadraticPaper30)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+// The first subproblem of scenario 1 (robust, FOH), by the conic solver and
+// by Ipopt (baseline, same data): time per solve and the objectives.
+struct FirstSubproblem {
+  vertiplan::missions::CruiseDescentSetup setup;
+  std::unique_ptr<vertiplan::transcription::FirstOrderHold> tr;
+  std::unique_ptr<vertiplan::scp::Subproblem> sub;
+  explicit FirstSubproblem(Convexification conv) {
+    CruiseDescentSpec spec = CruiseDescentSpec::Scenario1();
+    spec.convexification = conv;
+    setup = vertiplan::missions::BuildCruiseDescent(spec);
+    tr = std::make_unique<vertiplan::transcription::FirstOrderHold>(
+        setup.problem, setup.mesh);
+    vertiplan::scp::Options o;
+    o.trust_region_state = setup.trust_region_state;
+    o.trust_region_duration = setup.trust_region_duration;
+    o.tolerance_state = setup.tolerance_state;
+    o.tolerance_duration = setup.tolerance_duration;
+    const Eigen::VectorXd z = tr->FromTrajectory(setup.guess);
+    tr->Linearize(z);
+    sub = std::make_unique<vertiplan::scp::Subproblem>(*tr, o);
+    sub->Assemble(z, 1.0);
+  }
+};
+
+void BM_SubproblemConic(benchmark::State& state, Convexification conv) {
+  FirstSubproblem f(conv);
+  double obj = 0.0;
+  int its = 0;
+  for (auto _ : state) {
+    vertiplan::conic::Solver s;
+    s.Setup(f.sub->problem(), {});
+    const auto st = s.Solve();
+    if (!vertiplan::conic::IsSolved(st)) state.SkipWithError("conic failed");
+    obj = f.sub->Objective(s.solution().x);
+    its = s.info().iterations;
+  }
+  state.counters["objective"] = obj;
+  state.counters["solver_iterations"] = its;
+  state.counters["variables"] = f.sub->num_variables();
+}
+
+void BM_SubproblemIpopt(benchmark::State& state, Convexification conv) {
+  FirstSubproblem f(conv);
+  double obj = 0.0;
+  int its = 0;
+  for (auto _ : state) {
+    const auto r = vertiplan::bench::SolveWithIpopt(f.sub->problem(), 1e-8);
+    if (!r.solved) state.SkipWithError(("ipopt: " + r.status).c_str());
+    obj = r.objective;
+    its = r.iterations;
+  }
+  state.counters["objective"] = obj;
+  state.counters["solver_iterations"] = its;
+}
+
+BENCHMARK_CAPTURE(BM_SubproblemConic, quadratic, Convexification::kQuadratic)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_SubproblemIpopt, quadratic, Convexification::kQuadratic)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK_CAPTURE(BM_SubproblemConic, relaxed, Convexification::kRelaxed)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(BM_SubproblemIpopt, relaxed, Convexification::kRelaxed)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
