@@ -180,9 +180,8 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     std::copy(colptr_.begin(), colptr_.end(), eigen_matrix_.outerIndexPtr());
     std::copy(rows_.begin(), rows_.end(), eigen_matrix_.innerIndexPtr());
     std::fill(eigen_matrix_.valuePtr(), eigen_matrix_.valuePtr() + nnz, 1.0);
-    eigen_ =
-        std::make_unique<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper,
-                                               Eigen::NaturalOrdering<int>>>();
+    eigen_ = std::make_unique<Eigen::SimplicialLDLT<
+        SparseMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>>>();
     eigen_->analyzePattern(eigen_matrix_);
     eigen_work_.resize(dim_);
   } else if (!ldl_.Analyze(dim_, colptr_.data(), rows_.data())) {
@@ -193,6 +192,11 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   identity.SetIdentityScaling();
   FillCones(identity);
   return "";
+}
+
+void KktSystem::SetStaticRegularization(double eps) {
+  options_.static_reg = eps;
+  for (int i = 0; i < dim_; ++i) shift_[i] = signs_[i] * eps;
 }
 
 void KktSystem::FillData(const SparseMatrix& P, const SparseMatrix& Ahat) {
@@ -316,8 +320,9 @@ double KktSystem::Solve(const double* rx, const double* rz, double* x,
   };
   x_ = b_;
   solve_in_place(x_);
+  last_rhs_norm_ = InfNorm(b_);
   const double tol =
-      options_.refinement_abs_tol + options_.refinement_rel_tol * InfNorm(b_);
+      options_.refinement_abs_tol + options_.refinement_rel_tol * last_rhs_norm_;
   MulUnshifted(x_.data(), r_.data());
   for (int i = 0; i < dim_; ++i) r_[i] = b_[i] - r_[i];
   double err = InfNorm(r_);
