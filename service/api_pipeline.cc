@@ -27,12 +27,7 @@ nlohmann::json ApiPipeline::Run(const nlohmann::json& request,
 }
 
 nlohmann::json ApiPipeline::Missions() const {
-  nlohmann::json list = nlohmann::json::array();
-  for (const api::MissionHandler* h : missions_.All()) {
-    list.push_back(
-        {{"kind", std::string(h->kind())}, {"parameters", h->Describe()}});
-  }
-  return {{"missions", list}};
+  return api::DescribeMissions(missions_);
 }
 
 }  // namespace vertiplan::service

@@ -6,3 +6,9 @@ vertiplan_add_gtest(NAME service_daemon_process_test
   SOURCES daemon_process_test.cc LIBS vertiplan_service TIMEOUT 120)
 # The process tests run the real executable.
 add_dependencies(service_daemon_process_test vertiplan)
+vertiplan_add_gtest(NAME service_job_queue_test SOURCES job_queue_test.cc
+  LIBS vertiplan_service TIMEOUT 60)
+vertiplan_add_gtest(NAME service_warm_start_cache_test
+  SOURCES warm_start_cache_test.cc LIBS vertiplan_service TIMEOUT 60)
+vertiplan_add_gtest(NAME service_scheduler_test SOURCES scheduler_test.cc
+  LIBS vertiplan_service TIMEOUT 120)
