@@ -42,6 +42,12 @@ std::string HeaderRequestId(const httplib::Request& req) {
   return IsValidRequestId(id) ? id : std::string();
 }
 
+// The client's X-Request-ID, else a fresh one: every answer carries an id.
+std::string RequestIdFor(const httplib::Request& req) {
+  std::string id = HeaderRequestId(req);
+  return id.empty() ? api::GenerateUuidV4() : id;
+}
+
 void SendJob(httplib::Response& res, int status, const Job& job,
              bool with_result) {
   SendJson(res, status, job.ToJson(with_result));
@@ -83,7 +89,9 @@ void PostPlan(ServiceContext& ctx, const httplib::Request& req,
     SendJob(res, done ? 200 : 202, *a.job, done);
     return;
   }
-  bool done = IsTerminal(a.job->CurrentState());
+  // A new job is 202 at once even if a worker already finished it; a known
+  // finished job (idempotent repeat) is answered with its result.
+  bool done = a.duplicate && IsTerminal(a.job->CurrentState());
   SendJob(res, done ? 200 : 202, *a.job, done);
 }
 
@@ -128,7 +136,7 @@ void ListPlans(ServiceContext& ctx, const httplib::Request& req,
                               "state must be one of queued, running, "
                               "succeeded, failed, cancelled, expired (got \"" +
                                   text + "\")",
-                              HeaderRequestId(req), req.path, "/state"));
+                              RequestIdFor(req), req.path, "/state"));
     }
     state = s;
   }
@@ -141,7 +149,7 @@ void ListPlans(ServiceContext& ctx, const httplib::Request& req,
           res, ServiceProblem(api::codes::kOutOfRange,
                               "limit must be an integer in [1, 1000] (got \"" +
                                   text + "\")",
-                              HeaderRequestId(req), req.path, "/limit"));
+                              RequestIdFor(req), req.path, "/limit"));
     }
     limit = static_cast<std::size_t>(v);
   }
@@ -260,7 +268,8 @@ void InstallHttpRoutes(httplib::Server& svr, ServiceContext& ctx) {
           default:
             break;
         }
-        auto p = ServiceProblem(code, detail, HeaderRequestId(req), req.path);
+        auto p = ServiceProblem(code, detail, RequestIdFor(req), req.path);
+        res.set_header("X-Request-ID", p["request_id"].get<std::string>());
         // Keep the transport's status even where the registry's differs.
         p["status"] = res.status;
         res.set_content(p.dump(), kProblemContentType);
@@ -276,8 +285,9 @@ void InstallHttpRoutes(httplib::Server& svr, ServiceContext& ctx) {
     } catch (...) {
     }
     logging::Error("handler exception", {{"path", req.path}, {"error", what}});
-    auto p = ServiceProblem(api::codes::kInternal, what, HeaderRequestId(req),
+    auto p = ServiceProblem(api::codes::kInternal, what, RequestIdFor(req),
                             req.path);
+    res.set_header("X-Request-ID", p["request_id"].get<std::string>());
     res.status = 500;
     res.set_content(p.dump(), kProblemContentType);
   });

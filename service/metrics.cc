@@ -79,6 +79,18 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                         .Help("Entries in the warm-start cache")
                         .Register(reg)
                         .Add({});
+  // Every known series exists from the start at 0, so rate() and alerts
+  // see them before the first event.
+  for (const char* reason :
+       {"queue_full", "draining", "too_large", "deadline", "malformed",
+        "invalid", "infeasible", "conflict"}) {
+    rejected_->Add({{"reason", reason}});
+  }
+  for (const char* outcome :
+       {"accepted", "duplicate", "invalid", "rejected", "conflict", "succeeded",
+        "failed", "cancelled", "expired"}) {
+    requests_->Add({{"transport", "http"}, {"outcome", outcome}});
+  }
   BuildGauge()
       .Name("vertiplan_build_info")
       .Help("Build facts as labels; always 1")

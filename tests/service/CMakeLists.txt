@@ -12,3 +12,5 @@ vertiplan_add_gtest(NAME service_warm_start_cache_test
   SOURCES warm_start_cache_test.cc LIBS vertiplan_service TIMEOUT 60)
 vertiplan_add_gtest(NAME service_scheduler_test SOURCES scheduler_test.cc
   LIBS vertiplan_service TIMEOUT 120)
+vertiplan_add_gtest(NAME service_http_api_test SOURCES http_api_test.cc
+  LIBS vertiplan_service TIMEOUT 120)
