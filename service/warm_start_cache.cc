@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "service/metrics.h"
 
@@ -14,7 +15,13 @@ bool ShapesMesh(const std::string& key) {
                         "intervals", "phases_nodes"}) {
     if (key == k) return true;
   }
-  return key.size() > 6 && key.compare(key.size() - 6, 6, "_nodes") == 0;
+  for (std::string_view suffix : {"_nodes", "_segments", "_intervals"}) {
+    if (key.size() > suffix.size() &&
+        key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      return true;
+    }
+  }
+  return false;
 }
 
 // Collects mesh-shaping fields at any depth, in key order (json objects are

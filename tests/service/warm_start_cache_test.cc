@@ -121,6 +121,15 @@ TEST(ServiceWarmStartCache, MeshSignatureIgnoresBoundaryValues) {
   EXPECT_EQ(MeshSignature(a), MeshSignature(b));
   EXPECT_NE(MeshSignature(a), MeshSignature(c));
   EXPECT_NE(MeshSignature(a), MeshSignature(d));
+  nlohmann::json e = {
+      {"mission",
+       {{"kind", "cruise_descent"}, {"cruise_segments", 50}, {"rta_s", 1500}}}};
+  nlohmann::json f = e;
+  f["mission"]["rta_s"] = 1530;
+  nlohmann::json g = e;
+  g["mission"]["cruise_segments"] = 70;
+  EXPECT_EQ(MeshSignature(e), MeshSignature(f));
+  EXPECT_NE(MeshSignature(e), MeshSignature(g));
 }
 
 }  // namespace
