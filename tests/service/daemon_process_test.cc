@@ -55,6 +55,70 @@ TEST(ServiceProcess, ServesHealthAndVersionThenStopsOnSigterm) {
   EXPECT_TRUE(stopped);
 }
 
+TEST(ServiceProcess, ErrorsWithoutASolveAreProblemJson) {
+  DaemonProcess d({"--max-body-bytes", "4096", "--workers", "1"});
+  ASSERT_GT(d.port(), 0);
+  httplib::Client cli("127.0.0.1", d.port());
+  cli.set_read_timeout(5, 0);
+  auto malformed = cli.Post("/v1/plans", "{", "application/json");
+  ASSERT_TRUE(malformed);
+  EXPECT_EQ(malformed->status, 400);
+  EXPECT_EQ(malformed->get_header_value("Content-Type"),
+            "application/problem+json");
+  auto p = nlohmann::json::parse(malformed->body);
+  EXPECT_EQ(p["code"], "malformed_json");
+  EXPECT_EQ(p["request_id"], malformed->get_header_value("X-Request-ID"));
+
+  auto unknown = cli.Post("/v1/plans",
+                          R"({"request_id":"u-1","site_id":"VP-A",
+                              "vehicle":"ehang184",
+                              "mission":{"kind":"no_such_mission"}})",
+                          "application/json");
+  ASSERT_TRUE(unknown);
+  EXPECT_EQ(unknown->status, 400);
+  auto u = nlohmann::json::parse(unknown->body);
+  EXPECT_EQ(u["code"], "unknown_mission_kind");
+  EXPECT_EQ(u["errors"][0]["pointer"], "/mission/kind");
+  EXPECT_EQ(u["request_id"], "u-1");
+  EXPECT_EQ(unknown->get_header_value("X-Request-ID"), "u-1");
+
+  auto big = cli.Post("/v1/plans", std::string(8192, ' '), "application/json");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 413);
+  EXPECT_EQ(nlohmann::json::parse(big->body)["code"], "too_large");
+
+  auto missing = cli.Get("/v1/plans/never-submitted");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_EQ(nlohmann::json::parse(missing->body)["code"], "not_found");
+
+  auto metrics = cli.Get("/metrics");
+  ASSERT_TRUE(metrics);
+  EXPECT_NE(
+      metrics->body.find("vertiplan_rejected_total{reason=\"malformed\"} 1"),
+      std::string::npos)
+      << metrics->body;
+  EXPECT_NE(
+      metrics->body.find("vertiplan_rejected_total{reason=\"invalid\"} 1"),
+      std::string::npos);
+  EXPECT_NE(metrics->body.find("vertiplan_build_info{"), std::string::npos);
+
+  auto doc = cli.Get("/v1/openapi.json");
+  ASSERT_TRUE(doc);
+  EXPECT_TRUE(nlohmann::json::parse(doc->body).contains("paths"));
+  EXPECT_EQ(d.StopWith(SIGTERM), 0);
+  // Every log line about a request carries its id.
+  bool saw_u1 = false;
+  for (const auto& line : d.lines()) {
+    auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.value("path", "") == "/v1/plans") {
+      EXPECT_FALSE(j.value("request_id", "").empty()) << line;
+    }
+    saw_u1 = saw_u1 || j.value("request_id", "") == "u-1";
+  }
+  EXPECT_TRUE(saw_u1);
+}
+
 TEST(ServiceProcess, SigintAlsoStopsCleanly) {
   DaemonProcess d;
   ASSERT_GT(d.port(), 0);

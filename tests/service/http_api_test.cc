@@ -27,7 +27,7 @@ using testing::PollUntilDone;
 using testing::PostJson;
 using testing::StepRequest;
 
-class HttpApi : public ::testing::Test {
+class ServiceHttpApi : public ::testing::Test {
  protected:
   void Start(ServiceConfig c = {}) {
     logging::Configure("json", "warn", "stderr");
@@ -62,7 +62,7 @@ void ExpectProblem(const httplib::Result& r, int status,
   EXPECT_EQ(r->get_header_value("X-Request-ID"), p.value("request_id", ""));
 }
 
-TEST_F(HttpApi, HealthVersionMissionsOpenApi) {
+TEST_F(ServiceHttpApi, HealthVersionMissionsOpenApi) {
   Start();
   auto live = cli().Get("/health/live");
   ASSERT_TRUE(live);
@@ -91,7 +91,7 @@ TEST_F(HttpApi, HealthVersionMissionsOpenApi) {
   }
 }
 
-TEST_F(HttpApi, AsyncSubmitThenPoll) {
+TEST_F(ServiceHttpApi, AsyncSubmitThenPoll) {
   Start();
   auto r = PostJson(cli(), StepRequest("async-1", 5, 2));
   ASSERT_TRUE(r);
@@ -107,7 +107,7 @@ TEST_F(HttpApi, AsyncSubmitThenPoll) {
   EXPECT_TRUE(job["timings"].contains("solve_s"));
 }
 
-TEST_F(HttpApi, PreferWaitAnswersInline) {
+TEST_F(ServiceHttpApi, PreferWaitAnswersInline) {
   Start();
   auto r = PostJson(cli(), StepRequest("sync-1", 3, 1),
                     {{"Prefer", "respond-async, wait=10"}});
@@ -129,7 +129,7 @@ TEST_F(HttpApi, PreferWaitAnswersInline) {
   EXPECT_EQ(PollUntilDone(cli(), "sync-2")["state"], "cancelled");
 }
 
-TEST_F(HttpApi, GeneratedIdWhenAbsentAndHeaderIdUsed) {
+TEST_F(ServiceHttpApi, GeneratedIdWhenAbsentAndHeaderIdUsed) {
   Start();
   auto r = PostJson(cli(), StepRequest("", 1, 0));
   ASSERT_TRUE(r);
@@ -143,7 +143,7 @@ TEST_F(HttpApi, GeneratedIdWhenAbsentAndHeaderIdUsed) {
   EXPECT_EQ(PollUntilDone(cli(), "hdr-7")["state"], "succeeded");
 }
 
-TEST_F(HttpApi, IdempotentRepeatAndConflict) {
+TEST_F(ServiceHttpApi, IdempotentRepeatAndConflict) {
   Start();
   auto body = StepRequest("idem-1", 2, 1);
   auto a = PostJson(cli(), body, {{"Prefer", "wait=10"}});
@@ -171,7 +171,7 @@ TEST_F(HttpApi, IdempotentRepeatAndConflict) {
   EXPECT_EQ(Metric(m, "vertiplan_rejected_total{reason=\"conflict\"}"), 1.0);
 }
 
-TEST_F(HttpApi, EveryInputErrorStatusIsProblemJson) {
+TEST_F(ServiceHttpApi, EveryInputErrorStatusIsProblemJson) {
   ServiceConfig c;
   c.max_body_bytes = 2048;
   Start(c);
@@ -221,7 +221,7 @@ TEST_F(HttpApi, EveryInputErrorStatusIsProblemJson) {
   EXPECT_EQ(Body(cli().Get("/v1/plans"))["count"], 0);
 }
 
-TEST_F(HttpApi, QueueFullSheds503AndLosesNoAcceptedJob) {
+TEST_F(ServiceHttpApi, QueueFullSheds503AndLosesNoAcceptedJob) {
   ServiceConfig c;
   c.workers = 1;
   c.queue_capacity = 2;
@@ -261,7 +261,7 @@ TEST_F(HttpApi, QueueFullSheds503AndLosesNoAcceptedJob) {
             3.0);
 }
 
-TEST_F(HttpApi, ExpiresInQueueBehindALongJob) {
+TEST_F(ServiceHttpApi, ExpiresInQueueBehindALongJob) {
   Start();
   auto blocker = StepRequest("blocker", 100000, 2);
   blocker["priority"] = 10;
@@ -276,7 +276,7 @@ TEST_F(HttpApi, ExpiresInQueueBehindALongJob) {
   EXPECT_EQ(PollUntilDone(cli(), "blocker")["state"], "cancelled");
 }
 
-TEST_F(HttpApi, CancelDuringSolveStopsWithinAnIteration) {
+TEST_F(ServiceHttpApi, CancelDuringSolveStopsWithinAnIteration) {
   Start();
   ASSERT_EQ(PostJson(cli(), StepRequest("c-1", 100000, 5))->status, 202);
   nlohmann::json j;
@@ -300,7 +300,7 @@ TEST_F(HttpApi, CancelDuringSolveStopsWithinAnIteration) {
   EXPECT_EQ(Body(again)["state"], "cancelled");
 }
 
-TEST_F(HttpApi, ListFiltersBySiteAndState) {
+TEST_F(ServiceHttpApi, ListFiltersBySiteAndState) {
   Start();
   for (auto [id, site] : {std::pair{"l-1", "VP-A"}, std::pair{"l-2", "VP-B"},
                           std::pair{"l-3", "VP-A"}}) {
@@ -322,7 +322,7 @@ TEST_F(HttpApi, ListFiltersBySiteAndState) {
   ExpectProblem(cli().Get("/v1/plans?limit=0"), 400, "out_of_range");
 }
 
-TEST_F(HttpApi, MetricsExposeEveryFamily) {
+TEST_F(ServiceHttpApi, MetricsExposeEveryFamily) {
   Start();
   ASSERT_EQ(PostJson(cli(), StepRequest("m-1", 3, 0), {{"Prefer", "wait=10"}})
                 ->status,
@@ -362,7 +362,7 @@ TEST_F(HttpApi, MetricsExposeEveryFamily) {
   EXPECT_TRUE(build_info);
 }
 
-TEST_F(HttpApi, WarmStartHitOnRepeat) {
+TEST_F(ServiceHttpApi, WarmStartHitOnRepeat) {
   Start();
   auto first =
       Body(PostJson(cli(), StepRequest("w-1", 8, 0), {{"Prefer", "wait=10"}}));
@@ -376,7 +376,7 @@ TEST_F(HttpApi, WarmStartHitOnRepeat) {
   EXPECT_EQ(Metric(m, "vertiplan_warmstart_cache_hits_total"), 1.0);
 }
 
-TEST_F(HttpApi, GracefulShutdownDrainsThenCancelsTheRest) {
+TEST_F(ServiceHttpApi, GracefulShutdownDrainsThenCancelsTheRest) {
   ServiceConfig c;
   c.workers = 1;
   c.drain_timeout_s = 0.3;
@@ -416,7 +416,7 @@ TEST_F(HttpApi, GracefulShutdownDrainsThenCancelsTheRest) {
   EXPECT_FALSE(daemon_->context().Ready());
 }
 
-TEST_F(HttpApi, WarmStartSnapshotSurvivesRestart) {
+TEST_F(ServiceHttpApi, WarmStartSnapshotSurvivesRestart) {
   std::string path = ::testing::TempDir() + "/http-ws.json";
   std::remove(path.c_str());
   ServiceConfig c;
