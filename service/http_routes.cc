@@ -75,7 +75,12 @@ void PostPlan(ServiceContext& ctx, const httplib::Request& req,
     return;
   }
   std::optional<double> wait = ParsePreferWait(req.get_header_value("Prefer"));
-  if (wait && *wait > 0) {
+  // Waits park connection threads; keep two free for health probes and
+  // polling, and answer 202 at once (preference not applied) beyond that.
+  int max_waiting = std::max(1, ctx.config.http_threads - 2);
+  bool may_wait = wait && *wait > 0 && ctx.waiting.fetch_add(1) < max_waiting;
+  if (wait && *wait > 0 && !may_wait) ctx.waiting.fetch_sub(1);
+  if (may_wait) {
     double w = std::min(*wait, ctx.config.max_wait_s);
     // Blocks this connection thread on the job's condition variable only:
     // the solve itself runs on a worker.
@@ -83,6 +88,7 @@ void PostPlan(ServiceContext& ctx, const httplib::Request& req,
         std::chrono::steady_clock::now() +
         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
             std::chrono::duration<double>(w)));
+    ctx.waiting.fetch_sub(1);
     char applied[32];
     std::snprintf(applied, sizeof applied, "wait=%g", w);
     res.set_header("Preference-Applied", applied);

@@ -42,6 +42,8 @@ struct ServiceContext {
   // Serialises the find-or-insert of request ids (idempotency).
   std::mutex admission_mu;
   std::atomic<std::uint64_t> next_seq{1};
+  // Connection threads parked in a Prefer: wait.
+  std::atomic<int> waiting{0};
 };
 
 }  // namespace vertiplan::service

@@ -98,7 +98,7 @@ std::unique_ptr<vs::Daemon> StartDaemon(int workers, int queue_capacity,
   c.listen = "127.0.0.1:0";
   c.workers = workers;
   c.queue_capacity = queue_capacity;
-  c.http_threads = 16;
+  c.http_threads = 64;  // the overload run opens a connection per request
   c.warm_start_enabled = warm_start;
   c.max_wait_s = 120;
   auto d = std::make_unique<vs::Daemon>(c, std::make_shared<vs::ApiPipeline>());

@@ -129,6 +129,32 @@ TEST_F(ServiceHttpApi, PreferWaitAnswersInline) {
   EXPECT_EQ(PollUntilDone(cli(), "sync-2")["state"], "cancelled");
 }
 
+TEST_F(ServiceHttpApi, WaitsNeverTakeTheLastConnectionThreads) {
+  ServiceConfig c;
+  c.http_threads = 3;  // one waiter at most
+  c.workers = 2;
+  Start(c);
+  std::thread parked([&] {
+    auto other = Connect(daemon_->port());
+    PostJson(*other, StepRequest("park-1", 100000, 2), {{"Prefer", "wait=20"}});
+  });
+  for (int i = 0; i < 400 && daemon_->context().waiting.load() < 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_EQ(daemon_->context().waiting.load(), 1);
+  auto r = PostJson(cli(), StepRequest("park-2", 100000, 2),
+                    {{"Prefer", "wait=20"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 202);
+  EXPECT_FALSE(r->has_header("Preference-Applied"));
+  auto live = cli().Get("/health/live");
+  ASSERT_TRUE(live);
+  EXPECT_EQ(live->status, 200);
+  EXPECT_EQ(cli().Delete("/v1/plans/park-1")->status, 202);
+  EXPECT_EQ(cli().Delete("/v1/plans/park-2")->status, 202);
+  parked.join();
+}
+
 TEST_F(ServiceHttpApi, GeneratedIdWhenAbsentAndHeaderIdUsed) {
   Start();
   auto r = PostJson(cli(), StepRequest("", 1, 0));
