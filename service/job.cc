@@ -96,14 +96,17 @@ nlohmann::json Job::ToJson(bool with_result) const {
     timings["total_s"] = Seconds(created, *finished);
     j["finished"] = FormatUtc(*finished_wall);
   }
-  // Stage timings measured by the pipeline (build, solve, verify, ...).
+  // Stage timings measured by the pipeline (the mission report's
+  // "timings" or "timings_s": assemble, conic solve, verify, ...).
   if (result.is_object() && result.contains("report") &&
-      result["report"].is_object() && result["report"].contains("timings")) {
-    timings["stages"] = result["report"]["timings"];
-    const auto& st = result["report"]["timings"];
-    for (const char* k : {"verify_s", "verify"}) {
-      if (st.is_object() && st.contains(k) && st[k].is_number()) {
-        timings["verify_s"] = st[k];
+      result["report"].is_object()) {
+    const auto& report = result["report"];
+    for (const char* key : {"timings", "timings_s"}) {
+      if (!report.contains(key) || !report[key].is_object()) continue;
+      const auto& st = report[key];
+      timings["stages"] = st;
+      for (const char* k : {"verify_s", "verify"}) {
+        if (st.contains(k) && st[k].is_number()) timings["verify_s"] = st[k];
       }
     }
   }

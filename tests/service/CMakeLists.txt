@@ -14,3 +14,7 @@ vertiplan_add_gtest(NAME service_scheduler_test SOURCES scheduler_test.cc
   LIBS vertiplan_service TIMEOUT 120)
 vertiplan_add_gtest(NAME service_http_api_test SOURCES http_api_test.cc
   LIBS vertiplan_service TIMEOUT 120)
+# Real cruise_descent solves through the real binary.
+vertiplan_add_gtest(NAME service_plans_process_test
+  SOURCES plans_process_test.cc LIBS vertiplan_service TIMEOUT 300)
+add_dependencies(service_plans_process_test vertiplan)
