@@ -44,6 +44,9 @@ double Percentile(std::vector<double> v, double p) {
 
 struct Stats {
   std::vector<double> latency_s;
+  // Client latency minus the worker's own solve time, per request (HTTP).
+  std::vector<double> service_s;
+  std::vector<double> service_ratio;
   double wall_s = 0;
   int shed = 0;
   int failed = 0;
@@ -136,12 +139,27 @@ Stats OverHttp(int port, const nlohmann::json& req, int clients, int total,
           continue;
         }
         s.latency_s.push_back(dt);
+        auto j = nlohmann::json::parse(r->body, nullptr, false);
+        if (j.is_object() && j["timings"].contains("solve_s")) {
+          double solve = j["timings"]["solve_s"].get<double>();
+          s.service_s.push_back(dt - solve);
+          s.service_ratio.push_back((dt - solve) / solve);
+        }
       }
     });
   }
   for (auto& t : pool) t.join();
   s.wall_s = Seconds(t0, Clock::now());
   return s;
+}
+
+void Append(Stats* into, const Stats& from) {
+  for (auto v : {&Stats::latency_s, &Stats::service_s, &Stats::service_ratio}) {
+    (into->*v).insert((into->*v).end(), (from.*v).begin(), (from.*v).end());
+  }
+  into->wall_s += from.wall_s;
+  into->shed += from.shed;
+  into->failed += from.failed;
 }
 
 // Open loop: one request every `interval` on its own connection for
@@ -265,11 +283,19 @@ int main(int argc, char** argv) {
     vs::ApiPipeline pipeline;
     InProcess(pipeline, req, 1, 3, "warmup-");  // page in, first-touch
     for (int workers : {1, 2}) {
-      Stats base = InProcess(pipeline, req, workers, total,
-                             "inproc" + std::to_string(workers) + "-");
+      // In-process and HTTP batches alternate (ABAB...) so drifting load on
+      // a shared machine hits both alike.
+      const int rounds = 3;
+      Stats base, http;
       auto d = StartDaemon(workers, 1024, false);
-      Stats http = OverHttp(d->port(), req, workers, total,
-                            "http" + std::to_string(workers) + "-");
+      for (int round = 0; round < rounds; ++round) {
+        std::string tag =
+            std::to_string(workers) + "-" + std::to_string(round) + "-";
+        Append(&base, InProcess(pipeline, req, workers, total / rounds,
+                                "inproc" + tag));
+        Append(&http,
+               OverHttp(d->port(), req, workers, total / rounds, "http" + tag));
+      }
       d->Shutdown("bench");
       Print("in-process  threads=" + std::to_string(workers), base);
       Print("http        workers=" + std::to_string(workers), http);
@@ -280,6 +306,14 @@ int main(int argc, char** argv) {
           100.0 * (Percentile(http.latency_s, 0.5) /
                        Percentile(base.latency_s, 0.5) -
                    1.0));
+      std::printf(
+          "service time per request (client latency - worker solve "
+          "time) workers=%d: median %.2fms p95 %.2fms = %.3f%% / "
+          "%.3f%% of the solve\n",
+          workers, 1e3 * Percentile(http.service_s, 0.5),
+          1e3 * Percentile(http.service_s, 0.95),
+          100.0 * Percentile(http.service_ratio, 0.5),
+          100.0 * Percentile(http.service_ratio, 0.95));
       if (workers == 2) {
         double capacity_rps = base.rps();
         double interval = 1.0 / (overload_factor * capacity_rps);
