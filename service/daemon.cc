@@ -43,6 +43,9 @@ std::string Daemon::Start() {
   server_->set_read_timeout(5, 0);
   server_->set_write_timeout(5, 0);
   server_->set_keep_alive_timeout(2);
+  // Small JSON answers: without TCP_NODELAY Nagle plus delayed ACKs add
+  // ~40 ms to a request/response pair.
+  server_->set_tcp_nodelay(true);
   // httplib's default sets SO_REUSEPORT, which would let a second daemon
   // share the port silently; SO_REUSEADDR alone makes that an error.
   server_->set_socket_options([](socket_t sock) {

@@ -127,6 +127,7 @@ Stats OverHttp(int port, const nlohmann::json& req, int clients, int total,
       httplib::Client cli("127.0.0.1", port);
       cli.set_read_timeout(300, 0);
       cli.set_keep_alive(true);
+      cli.set_tcp_nodelay(true);
       for (int i; (i = next.fetch_add(1)) < total;) {
         std::string body = WithId(req, tag + std::to_string(i)).dump();
         auto a = Clock::now();
@@ -178,6 +179,7 @@ Stats Overload(int port, const nlohmann::json& req, double interval_s,
     pool.emplace_back([&, i] {
       httplib::Client cli("127.0.0.1", port);
       cli.set_read_timeout(300, 0);
+      cli.set_tcp_nodelay(true);
       std::string body = WithId(req, tag + std::to_string(i)).dump();
       auto a = Clock::now();
       auto r = cli.Post("/v1/plans", {{"Prefer", "wait=120"}}, body,
