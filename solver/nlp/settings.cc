@@ -1,0 +1,33 @@
+#include "solver/nlp/settings.h"
+
+#include <cmath>
+
+namespace vertiplan::nlp {
+
+std::string Settings::Validate() const {
+  if (!(tolerance > 0.0)) return "tolerance: must be > 0";
+  if (!(constraint_tolerance > 0.0)) return "constraint_tolerance: must be > 0";
+  if (!(acceptable_tolerance >= tolerance))
+    return "acceptable_tolerance: must be >= tolerance";
+  if (max_iterations < 0) return "max_iterations: must be >= 0";
+  if (!(max_cpu_seconds > 0.0)) return "max_cpu_seconds: must be > 0";
+  if (linear_solver != "mumps")
+    return "linear_solver: only \"mumps\" is available in this build";
+  if (mu_strategy != "monotone" && mu_strategy != "adaptive") {
+    return "mu_strategy: must be \"monotone\" or \"adaptive\"";
+  }
+  if (print_level < 0 || print_level > 12)
+    return "print_level: must be in [0, 12]";
+  return "";
+}
+
+std::string MeshRefinementSettings::Validate() const {
+  if (!(tolerance > 0.0)) return "mesh.tolerance: must be > 0";
+  if (max_passes < 1) return "mesh.max_passes: must be >= 1";
+  if (max_pieces < 2) return "mesh.max_pieces: must be >= 2";
+  if (max_intervals_per_phase < 1)
+    return "mesh.max_intervals_per_phase: must be >= 1";
+  return "";
+}
+
+}  // namespace vertiplan::nlp

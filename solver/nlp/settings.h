@@ -1,0 +1,44 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "solver/transcription/collocation_scheme.h"
+
+namespace vertiplan::nlp {
+
+// Settings of one NLP solve; each maps onto an Ipopt option (named in
+// brackets).
+struct Settings {
+  transcription::CollocationScheme scheme =
+      transcription::CollocationScheme::kHermiteSimpson;
+  double tolerance = 1e-8;              // [tol] scaled KKT error
+  double constraint_tolerance = 1e-8;   // [constr_viol_tol] unscaled
+  double acceptable_tolerance = 1e-6;   // [acceptable_tol]
+  int max_iterations = 3000;            // [max_iter]
+  double max_cpu_seconds = 1e6;         // [max_cpu_time]
+  std::string linear_solver = "mumps";  // [linear_solver]
+  std::string mu_strategy =
+      "adaptive";  // [mu_strategy] "monotone" or "adaptive"
+  bool user_scaling =
+      true;  // [nlp_scaling_method user-scaling] from the problem's scales
+  int print_level = 0;  // [print_level] 0 is silent; the banner is always off
+  // Polled at every Ipopt iteration; returning true stops the solve
+  // (kCancelled). Deadlines are cancellation decided by the caller's clock.
+  std::function<bool()> cancel;
+
+  std::string Validate() const;
+};
+
+// Mesh refinement: re-solve on finer meshes until every interval's relative
+// re-integration error is below `tolerance` (GPOPS-II's "mesh tolerance").
+struct MeshRefinementSettings {
+  double tolerance = 1e-4;
+  int max_passes = 10;
+  int max_pieces =
+      4;  // an interval is split into at most this many parts per pass
+  int max_intervals_per_phase = 4000;
+  std::string Validate() const;
+};
+
+}  // namespace vertiplan::nlp

@@ -1,0 +1,4 @@
+vertiplan_add_gtest(NAME nlp_collocation_derivatives_test
+  SOURCES collocation_derivatives_test.cc LIBS vertiplan_solver vertiplan_options)
+vertiplan_add_gtest(NAME nlp_solver_test
+  SOURCES nlp_solver_test.cc LIBS vertiplan_solver vertiplan_options)
