@@ -184,15 +184,13 @@ std::string Collocation::Setup(const CollocationProblem& problem,
     lay.J.setZero(lay.nf, lay.nz * lay.points);
     max_nf = std::max(max_nf, lay.nf);
   }
-  link0_ = con;
-  if (problem.link_states) {
-    for (int p = 0; p + 1 < np; ++p) con += layout_[p].nx;
+  link_row_.clear();
+  for (const StateLinkage& k : problem.linkages) {
+    link_row_.push_back(con);
+    con += static_cast<int>(k.states.size());
   }
-  total_row_ = -1;
-  if (std::isfinite(problem.total_duration_lower) ||
-      std::isfinite(problem.total_duration_upper)) {
-    total_row_ = con++;
-  }
+  dur0_ = con;
+  con += static_cast<int>(problem.duration_rows.size());
   num_vars_ = var;
   num_cons_ = con;
   weights_.resize(max_nf);
@@ -243,9 +241,9 @@ void Collocation::Bounds(Eigen::VectorXd& vl, Eigen::VectorXd& vu,
       }
     }
   }
-  if (total_row_ >= 0) {
-    gl[total_row_] = problem_->total_duration_lower;
-    gu[total_row_] = problem_->total_duration_upper;
+  for (size_t r = 0; r < problem_->duration_rows.size(); ++r) {
+    gl[dur0_ + r] = problem_->duration_rows[r].lower;
+    gu[dur0_ + r] = problem_->duration_rows[r].upper;
   }
 }
 
@@ -279,15 +277,22 @@ void Collocation::Scales(Eigen::VectorXd& vs, Eigen::VectorXd& gs) const {
     const int nb = static_cast<int>(StencilFor(scheme_).blocks.size());
     for (int r = 0; r < lay.intervals * nb; ++r)
       gs.segment(lay.defect0 + r * lay.nx, lay.nx) = xs;
-    if (problem_->link_states && p + 1 < layout_.size()) {
-      gs.segment(linkage_row(static_cast<int>(p)), lay.nx) = xs;
+  }
+  for (size_t l = 0; l < problem_->linkages.size(); ++l) {
+    const StateLinkage& k = problem_->linkages[l];
+    const CollocationPhase& ph = problem_->phases[k.from_phase];
+    for (size_t i = 0; i < k.states.size(); ++i) {
+      const int st = k.states[i];
+      gs[link_row_[l] + i] =
+          ph.x_scale.size() ? ph.x_scale[st]
+                            : ScaleFromBounds(ph.x_lower[st], ph.x_upper[st]);
     }
   }
-  if (total_row_ >= 0) {
-    gs[total_row_] = std::isfinite(problem_->total_duration_upper)
-                         ? ScaleFromBounds(problem_->total_duration_lower,
-                                           problem_->total_duration_upper)
-                         : total;
+  for (size_t r = 0; r < problem_->duration_rows.size(); ++r) {
+    const DurationRow& d = problem_->duration_rows[r];
+    gs[dur0_ + r] = std::isfinite(d.upper) || std::isfinite(d.lower)
+                        ? ScaleFromBounds(d.lower, d.upper)
+                        : total;
   }
 }
 
@@ -421,12 +426,18 @@ void Collocation::Constraints(const double* v, double* g) {
       for (int c = 0; c < lay.ng; ++c)
         g[path_row(pi, j) + c] = lay.F(lay.nx + 1 + c, j);
     }
-    if (problem_->link_states && p + 1 < layout_.size()) {
-      const double* xa = v + point_index(pi, lay.points - 1);
-      const double* xb = v + point_index(pi + 1, 0);
-      for (int i = 0; i < lay.nx; ++i) g[linkage_row(pi) + i] = xa[i] - xb[i];
+    for (size_t r = 0; r < problem_->duration_rows.size(); ++r) {
+      g[dur0_ + r] += problem_->duration_rows[r].coefficients[p] * sigma;
     }
-    if (total_row_ >= 0) g[total_row_] += sigma;
+  }
+  for (size_t l = 0; l < problem_->linkages.size(); ++l) {
+    const StateLinkage& k = problem_->linkages[l];
+    const double* xa =
+        v + point_index(k.from_phase, layout_[k.from_phase].points - 1);
+    const double* xb = v + point_index(k.to_phase, 0);
+    for (size_t i = 0; i < k.states.size(); ++i) {
+      g[link_row_[l] + i] = xa[k.states[i]] - xb[k.states[i]];
+    }
   }
 }
 
@@ -470,13 +481,21 @@ void Collocation::WalkJacobian(Sink&& sink) const {
         }
       }
     }
-    if (problem_->link_states && p + 1 < layout_.size()) {
-      for (int i = 0; i < lay.nx; ++i) {
-        sink(linkage_row(pi) + i, point_index(pi, lay.points - 1) + i, 1.0);
-        sink(linkage_row(pi) + i, point_index(pi + 1, 0) + i, -1.0);
-      }
+    for (size_t r = 0; r < problem_->duration_rows.size(); ++r) {
+      const double c = problem_->duration_rows[r].coefficients[p];
+      if (c != 0.0) sink(dur0_ + static_cast<int>(r), lay.var0, c);
     }
-    if (total_row_ >= 0) sink(total_row_, lay.var0, 1.0);
+  }
+  for (size_t l = 0; l < problem_->linkages.size(); ++l) {
+    const StateLinkage& k = problem_->linkages[l];
+    for (size_t i = 0; i < k.states.size(); ++i) {
+      const int r = link_row_[l] + static_cast<int>(i);
+      sink(r,
+           point_index(k.from_phase, layout_[k.from_phase].points - 1) +
+               k.states[i],
+           1.0);
+      sink(r, point_index(k.to_phase, 0) + k.states[i], -1.0);
+    }
   }
 }
 

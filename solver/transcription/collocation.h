@@ -24,7 +24,7 @@ namespace vertiplan::transcription {
 // Variables, phase after phase: [duration, z_0, z_1, ...] with z_j = [x_j; u_j]
 // on each grid point j. Constraints, phase after phase: defects (interval by
 // interval, block by block, nx rows each), path constraints (point by point);
-// then state linkages between phases, then the total-duration row if bounded.
+// then the state linkages, then the duration rows.
 class Collocation {
  public:
   // The problem must outlive this object.
@@ -47,10 +47,10 @@ class Collocation {
   int path_row(int p, int j) const {
     return layout_[p].path0 + j * layout_[p].ng;
   }
-  int linkage_row(int p) const {
-    return link0_ + p * layout_[p].nx;
-  }  // between p and p+1
-  int total_duration_row() const { return total_row_; }
+  int linkage_row(int l) const {
+    return link_row_[l];
+  }  // first row of linkage l
+  int duration_row(int r) const { return dur0_ + r; }
   // Grid positions of phase p in [0, 1].
   const std::vector<double>& tau(int p) const { return layout_[p].tau; }
 
@@ -111,7 +111,8 @@ class Collocation {
   std::vector<PhaseMesh> meshes_;
   CollocationScheme scheme_ = CollocationScheme::kHermiteSimpson;
   std::vector<PhaseLayout> layout_;
-  int num_vars_ = 0, num_cons_ = 0, link0_ = 0, total_row_ = -1;
+  int num_vars_ = 0, num_cons_ = 0, dur0_ = 0;
+  std::vector<int> link_row_;
   std::vector<int> jac_rows_, jac_cols_, jac_pos_;
   std::vector<int> hess_rows_, hess_cols_, hess_pos_;
   Eigen::VectorXd cached_v_;

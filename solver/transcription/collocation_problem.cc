@@ -54,15 +54,41 @@ std::string CollocationProblem::Validate() const {
       return where + ".u_scale: size nu";
     if (ph.g_scale.size() != 0 && ph.g_scale.size() != ng)
       return where + ".g_scale: size ng";
-    if (link_states && p > 0 && phases[p - 1].num_states() != nx) {
-      return where + ": linked phases need the same number of states";
+  }
+  const int np = static_cast<int>(phases.size());
+  for (size_t l = 0; l < linkages.size(); ++l) {
+    const StateLinkage& k = linkages[l];
+    const std::string where = "linkages[" + std::to_string(l) + "]";
+    if (k.from_phase < 0 || k.from_phase >= np || k.to_phase < 0 ||
+        k.to_phase >= np || k.from_phase == k.to_phase) {
+      return where + ": phases must be distinct and exist";
+    }
+    for (int i : k.states) {
+      if (i < 0 || i >= phases[k.from_phase].num_states() ||
+          i >= phases[k.to_phase].num_states()) {
+        return where + ".states: index out of range";
+      }
     }
   }
-  if (std::isnan(total_duration_lower) || std::isnan(total_duration_upper) ||
-      total_duration_lower > total_duration_upper) {
-    return "total_duration: need lower <= upper";
+  for (size_t r = 0; r < duration_rows.size(); ++r) {
+    const DurationRow& d = duration_rows[r];
+    const std::string where = "duration_rows[" + std::to_string(r) + "]";
+    if (static_cast<int>(d.coefficients.size()) != np)
+      return where + ": one coefficient per phase";
+    if (std::isnan(d.lower) || std::isnan(d.upper) || d.lower > d.upper) {
+      return where + ": need lower <= upper";
+    }
   }
   return "";
+}
+
+void CollocationProblem::LinkAllStates() {
+  linkages.clear();
+  for (size_t p = 0; p + 1 < phases.size(); ++p) {
+    StateLinkage k{static_cast<int>(p), static_cast<int>(p) + 1, {}};
+    for (int i = 0; i < phases[p].num_states(); ++i) k.states.push_back(i);
+    linkages.push_back(k);
+  }
 }
 
 }  // namespace vertiplan::transcription

@@ -31,17 +31,27 @@ struct CollocationPhase {
   int num_path() const { return functions ? functions->num_path() : 0; }
 };
 
-// Phases run one after another. If link_states, x_p(tf) = x_{p+1}(t0) for every
-// consecutive pair (time continuity is implicit: phase p+1 starts when p ends).
+// x_from(tf)[i] == x_to(t0)[i] for each i in states.
+struct StateLinkage {
+  int from_phase = 0;
+  int to_phase = 1;
+  std::vector<int> states;
+};
+
+// lower <= sum_p coefficients[p] * duration_p <= upper.
+struct DurationRow {
+  std::vector<double> coefficients;  // one per phase
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
+// Phases run one after another (phase p+1 starts when p ends).
 struct CollocationProblem {
   std::vector<CollocationPhase> phases;
-  bool link_states = true;
-  // Bounds on the sum of the phase durations (e.g. equal: required arrival
-  // time).
-  double total_duration_lower = -std::numeric_limits<double>::infinity();
-  double total_duration_upper = std::numeric_limits<double>::infinity();
-  // Typical magnitude of the objective (scales the NLP); <= 0 means automatic.
-  double objective_scale = 0.0;
+  std::vector<StateLinkage> linkages;
+  std::vector<DurationRow> duration_rows;
+  // Every consecutive pair linked on all states (the usual case).
+  void LinkAllStates();
 
   // "" if consistent, else a message naming the bad field and the rule.
   std::string Validate() const;

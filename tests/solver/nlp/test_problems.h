@@ -59,7 +59,10 @@ inline transcription::CollocationProblem RestToRest(int phases) {
       Eigen::Vector2d(0.0, 0.0);
   pr.phases.back().xf_lower = pr.phases.back().xf_upper =
       Eigen::Vector2d(1.0, 0.0);
-  if (phases > 1) pr.total_duration_lower = pr.total_duration_upper = 1.0;
+  if (phases > 1) {
+    pr.duration_rows.push_back({std::vector<double>(phases, 1.0), 1.0, 1.0});
+    pr.LinkAllStates();
+  }
   return pr;
 }
 
@@ -172,7 +175,8 @@ inline transcription::CollocationProblem ContrivedProblem() {
     ph.duration_upper = 2.0;
     pr.phases.push_back(ph);
   }
-  pr.total_duration_lower = pr.total_duration_upper = 2.0;
+  pr.duration_rows.push_back({{1.0, 1.0}, 2.0, 2.0});
+  pr.LinkAllStates();
   return pr;
 }
 

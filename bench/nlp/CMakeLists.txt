@@ -1,0 +1,2 @@
+add_executable(nlp_cruise_descent_bench cruise_descent_bench.cc)
+target_link_libraries(nlp_cruise_descent_bench PRIVATE vertiplan_solver vertiplan_options)

@@ -1,0 +1,85 @@
+#include "solver/nlp/mesh_refinement.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "solver/nlp/interval_error.h"
+
+namespace vertiplan::nlp {
+
+RefinementResult SolveWithMeshRefinement(
+    const transcription::CollocationProblem& problem,
+    std::vector<transcription::PhaseMesh> meshes, const Settings& settings,
+    const MeshRefinementSettings& mesh, const InitialGuess& guess) {
+  RefinementResult out;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (std::string msg = mesh.Validate(); !msg.empty()) {
+    out.status = Status::kInvalidInput;
+    out.message = msg;
+    return out;
+  }
+  const int order = transcription::StencilFor(settings.scheme).order;
+  InitialGuess current = guess;
+  transcription::CollocationSolution previous;
+  for (int pass = 1; pass <= mesh.max_passes; ++pass) {
+    Result r = Solve(problem, meshes, settings, current);
+    MeshPass rec;
+    rec.pass = pass;
+    for (const auto& m : meshes) rec.intervals.push_back(m.num_intervals());
+    rec.nlp_iterations = std::max(0, r.iterations);
+    rec.objective = r.objective;
+    rec.solve_seconds = r.timings.total_seconds;
+    rec.status = r.status;
+    out.total_iterations += rec.nlp_iterations;
+    if (!r.is_solved()) {
+      out.status = r.status;
+      out.message = "pass " + std::to_string(pass) + ": " + r.message;
+      out.final = std::move(r);
+      out.passes.push_back(rec);
+      break;
+    }
+    out.errors = IntervalErrors(problem, r.solution);
+    out.max_error = rec.max_error = MaxError(out.errors);
+    out.passes.push_back(rec);
+    out.final = std::move(r);
+    if (out.max_error <= mesh.tolerance) {
+      out.status = Status::kSolved;
+      break;
+    }
+    bool grew = false;
+    for (size_t p = 0; p < meshes.size(); ++p) {
+      std::vector<int> pieces(meshes[p].num_intervals(), 1);
+      int total = 0;
+      for (int k = 0; k < meshes[p].num_intervals(); ++k) {
+        const double e = out.errors[p][k];
+        if (e > mesh.tolerance) {
+          const double want =
+              std::ceil(std::pow(e / mesh.tolerance, 1.0 / (order + 1)));
+          pieces[k] = static_cast<int>(
+              std::clamp(std::isfinite(want) ? want : 1e9, 2.0,
+                         static_cast<double>(mesh.max_pieces)));
+        }
+        total += pieces[k];
+      }
+      if (total > mesh.max_intervals_per_phase) continue;
+      if (total > meshes[p].num_intervals()) grew = true;
+      meshes[p] = meshes[p].Split(pieces);
+    }
+    out.status = Status::kMeshNotConverged;
+    out.message =
+        "mesh tolerance not met after " + std::to_string(pass) + " passes";
+    if (!grew) {
+      out.message = "mesh tolerance not met: interval limit reached";
+      break;
+    }
+    previous = out.final.solution;
+    current = InitialGuess{};
+    current.solution = &previous;
+  }
+  out.total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+  return out;
+}
+
+}  // namespace vertiplan::nlp
