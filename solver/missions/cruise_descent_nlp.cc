@@ -169,7 +169,8 @@ CruiseDescentNlpResult SolveCruiseDescentNlp(
       out.refinement.message = "warm_start." + m;
       return out;
     }
-    const nlp::InitialGuess guess = nlp::GuessFromTrajectory(start);
+    nlp::InitialGuess guess = nlp::GuessFromTrajectory(start);
+    guess.near_solution = options.warm_start != nullptr;
     std::vector<transcription::PhaseMesh> meshes = {
         transcription::PhaseMesh::Uniform(options.cruise_intervals),
         transcription::PhaseMesh::Uniform(options.descent_intervals)};

@@ -74,6 +74,8 @@ RefinementResult SolveWithMeshRefinement(
     }
     previous = out.final.solution;
     current = InitialGuess{};
+    // Primal only. A small initial barrier (near_solution) was measured to
+    // cost more iterations here than Ipopt's default, so it is not used.
     current.solution = &previous;
   }
   out.total_seconds =

@@ -22,6 +22,8 @@ struct Settings {
       "adaptive";  // [mu_strategy] "monotone" or "adaptive"
   bool user_scaling =
       true;  // [nlp_scaling_method user-scaling] from the problem's scales
+  double warm_mu_init =
+      1e-4;             // [mu_init] for starts near a solution (InitialGuess)
   int print_level = 0;  // [print_level] 0 is silent; the banner is always off
   // Polled at every Ipopt iteration; returning true stops the solve
   // (kCancelled). Deadlines are cancellation decided by the caller's clock.

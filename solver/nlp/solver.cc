@@ -118,6 +118,10 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
     o.SetNumericValue("warm_start_bound_push", 1e-9);
     o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
     o.SetNumericValue("mu_init", 1e-6);
+  } else if (guess.near_solution) {
+    o.SetNumericValue("mu_init", settings.warm_mu_init);
+    o.SetNumericValue("bound_push", 1e-6);
+    o.SetNumericValue("bound_frac", 1e-6);
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     result.status = Status::kInvalidInput;

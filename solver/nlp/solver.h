@@ -20,6 +20,9 @@ struct InitialGuess {
   const transcription::CollocationSolution* solution = nullptr;
   std::vector<double> durations;
   transcription::Collocation::GuessFunction function;
+  // The primal point is close to a solution (a refined mesh, a cached plan):
+  // Ipopt then starts with Settings::warm_mu_init and a small bound push.
+  bool near_solution = false;
 };
 
 // Transcribes `problem` on `meshes` with settings.scheme and solves it with
