@@ -42,6 +42,9 @@ std::string Options::Validate(int num_phases) const {
   if (!(defect_tolerance > 0)) {
     return bad("defect_tolerance", defect_tolerance, "> 0");
   }
+  if (!(merit_tolerance >= 0)) {
+    return bad("merit_tolerance", merit_tolerance, ">= 0");
+  }
   if (!(rho0 <= rho1 && rho1 <= rho2)) {
     return bad("rho1", rho1, "need rho0 <= rho1 <= rho2");
   }
@@ -51,8 +54,11 @@ std::string Options::Validate(int num_phases) const {
     return bad("min_radius_factor", min_radius_factor,
                "in (0, max_radius_factor]");
   }
+  if (!(proximal_weight >= 0)) {
+    return bad("proximal_weight", proximal_weight, ">= 0");
+  }
   if (!(cost_scale >= 0)) return bad("cost_scale", cost_scale, ">= 0");
-  return "";  // conic settings are validated by conic::Solver::Setup
+  return conic.Validate();
 }
 
 }  // namespace vertiplan::scp
