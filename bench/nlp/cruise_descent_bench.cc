@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "solver/missions/cruise_descent_nlp.h"
+#include "solver/scp/engine.h"
+#include "solver/transcription/trapezoidal.h"
 
 using vertiplan::missions::CruiseDescentNlpOptions;
 using vertiplan::missions::CruiseDescentNlpResult;
@@ -20,6 +22,38 @@ using vertiplan::missions::CruiseDescentSpec;
 using vertiplan::missions::SolveCruiseDescentNlp;
 
 namespace {
+
+struct ScpRun {
+  vertiplan::scp::Result result;
+  double thrust_squared = 0.0;
+};
+
+// The SCP engine on the paper's Problem 5 (QP in (u1, u2)), paper mesh,
+// straight-line guess, robust mode defaults.
+ScpRun RunScp(const CruiseDescentSpec& spec) {
+  const auto setup = vertiplan::missions::BuildCruiseDescent(spec);
+  vertiplan::transcription::Trapezoidal tr(setup.problem, setup.mesh);
+  vertiplan::scp::Options o;
+  o.trust_region_state = setup.trust_region_state;
+  o.trust_region_duration = setup.trust_region_duration;
+  o.tolerance_state = setup.tolerance_state;
+  o.tolerance_duration = setup.tolerance_duration;
+  ScpRun run;
+  run.result = vertiplan::scp::Solve(tr, tr.FromTrajectory(setup.guess), o);
+  run.thrust_squared =
+      vertiplan::missions::ThrustSquaredIntegral(run.result.trajectory, false);
+  return run;
+}
+
+std::string FormatVec(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  char buf[32];
+  for (int i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.2g", i ? " " : "", v[i]);
+    s += buf;
+  }
+  return s + "]";
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -78,6 +112,80 @@ int main(int argc, char** argv) {
           med, med / base, r.refinement.total_iterations,
           r.refinement.passes.size(), intervals.c_str(),
           r.thrust_squared_integral, r.refinement.max_error, r.transition_time);
+      std::printf(
+          "  certificate: %s; terminal error %s; bound violation %.1e (%s)\n",
+          r.certificate.message.c_str(),
+          FormatVec(r.certificate.terminal_error).c_str(),
+          r.certificate.max_bound_violation_rel,
+          r.certificate.worst_constraint.c_str());
+    }
+  }
+  // SCP against NLP on the same scenario in the same run. "nlp_trap_same"
+  // uses SCP's discretisation (trapezoidal, paper mesh, no refinement).
+  std::printf("\n%-9s %-22s %-10s %-8s %-6s %-13s %-9s %-9s\n", "scenario",
+              "method", "status", "median_s", "ratio", "iterations",
+              "int_T2_dt", "t_transit");
+  for (int scenario = 1; scenario <= 2; ++scenario) {
+    const CruiseDescentSpec spec = scenario == 1
+                                       ? CruiseDescentSpec::Scenario1()
+                                       : CruiseDescentSpec::Scenario2();
+    std::vector<double> times;
+    ScpRun scp;
+    for (int k = 0; k < reps; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      scp = RunScp(spec);
+      times.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+              .count());
+    }
+    const double base = Median(times);
+    std::printf("%-9d %-22s %-10s %-8.3f %-6.2f %-13d %-9.5e %-9.2f\n",
+                scenario, "scp",
+                std::string(vertiplan::scp::ToString(scp.result.status))
+                    .substr(0, 10)
+                    .c_str(),
+                base, 1.0, scp.result.iterations, scp.thrust_squared,
+                scp.result.trajectory.num_phases()
+                    ? scp.result.trajectory.phases[0].duration()
+                    : 0.0);
+    struct Variant {
+      const char* name;
+      CruiseDescentNlpOptions opt;
+    };
+    std::vector<Variant> variants(4);
+    variants[0].name = "nlp_trap_same_mesh";
+    variants[0].opt.settings.scheme =
+        vertiplan::transcription::CollocationScheme::kTrapezoidal;
+    variants[0].opt.refine = false;
+    variants[0].opt.cruise_intervals = spec.cruise_segments;
+    variants[0].opt.descent_intervals = spec.descent_segments;
+    variants[1].name = "nlp_hs_tol1e-4";
+    variants[1].opt.mesh.tolerance = 1e-4;
+    variants[2].name = "nlp_hs_tol1e-4_from_scp";
+    variants[2].opt.mesh.tolerance = 1e-4;
+    variants[2].opt.warm_start = &scp.result.trajectory;
+    variants[3].name = "nlp_trap_same_from_scp";
+    variants[3].opt = variants[0].opt;
+    variants[3].opt.warm_start = &scp.result.trajectory;
+    for (auto& v : variants) {
+      if (v.opt.warm_start != nullptr &&
+          scp.result.trajectory.num_phases() != 2)
+        continue;
+      times.clear();
+      CruiseDescentNlpResult r;
+      for (int k = 0; k < reps; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r = SolveCruiseDescentNlp(spec, v.opt);
+        times.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+                .count());
+      }
+      const double med = Median(times);
+      std::printf("%-9d %-22s %-10s %-8.3f %-6.2f %-13d %-9.5e %-9.2f\n",
+                  scenario, v.name,
+                  ToString(r.refinement.status).substr(0, 10).c_str(), med,
+                  med / base, r.refinement.total_iterations,
+                  r.thrust_squared_integral, r.transition_time);
     }
   }
   return 0;

@@ -126,6 +126,7 @@ double ThrustSquaredIntegral(const ocp::Trajectory& tr, bool thrust_pitch) {
 std::string CruiseDescentNlpOptions::Validate() const {
   if (std::string m = settings.Validate(); !m.empty()) return "settings." + m;
   if (std::string m = mesh.Validate(); !m.empty()) return m;
+  if (std::string m = verify.Validate(); !m.empty()) return "verify." + m;
   if (cruise_intervals < 1 || descent_intervals < 1) {
     return "cruise_intervals/descent_intervals: must be >= 1";
   }
@@ -187,6 +188,7 @@ CruiseDescentNlpResult SolveCruiseDescentNlp(
       out.half_thrust_squared = out.refinement.final.objective;
       out.thrust_squared_integral = ThrustSquaredIntegral(out.trajectory, true);
       out.transition_time = sol.phases[0].duration;
+      out.certificate = verify::Verify(problem, out.trajectory, options.verify);
     }
   } catch (const std::exception& e) {
     out.refinement.status = nlp::Status::kNumericalFailure;

@@ -7,6 +7,7 @@
 #include "solver/nlp/settings.h"
 #include "solver/ocp/multi_phase_problem.h"
 #include "solver/ocp/trajectory.h"
+#include "solver/verify/certificate.h"
 
 namespace vertiplan::missions {
 
@@ -39,6 +40,7 @@ struct CruiseDescentNlpOptions {
   // solution; controls (u1, u2) unless warm_start_thrust_pitch.
   const ocp::Trajectory* warm_start = nullptr;
   bool warm_start_thrust_pitch = false;
+  verify::VerifyOptions verify;  // the certificate every result carries
 
   std::string Validate() const;
 };
@@ -49,6 +51,9 @@ struct CruiseDescentNlpResult {
   double half_thrust_squared = 0.0;      // NLP objective int 1/2 T^2 dt
   double thrust_squared_integral = 0.0;  // int T^2 dt by ThrustSquaredIntegral
   double transition_time = 0.0;          // duration of the cruise phase
+  // Re-integration of the (T, theta) controls from the initial state through
+  // both phases, constraints checked on a dense grid (solver/verify).
+  verify::Certificate certificate;
   bool is_solved() const { return refinement.is_solved(); }
 };
 
