@@ -188,6 +188,8 @@ CruiseDescentNlpResult SolveCruiseDescentNlp(
       out.half_thrust_squared = out.refinement.final.objective;
       out.thrust_squared_integral = ThrustSquaredIntegral(out.trajectory, true);
       out.transition_time = sol.phases[0].duration;
+      // The plan as returned (Hermite-Simpson control interpolant). Linear
+      // controls through all collocation points were measured to fly worse.
       out.certificate = verify::Verify(problem, out.trajectory, options.verify);
     }
   } catch (const std::exception& e) {

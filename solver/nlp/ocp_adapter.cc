@@ -257,15 +257,18 @@ std::string ToCollocationProblem(const ocp::MultiPhaseProblem& problem,
 }
 
 ocp::Trajectory ToTrajectory(const transcription::CollocationSolution& s,
-                             double initial_time) {
+                             double initial_time, bool all_points) {
   ocp::Trajectory t;
-  const bool hs = s.scheme == transcription::CollocationScheme::kHermiteSimpson;
+  const bool hs =
+      s.scheme == transcription::CollocationScheme::kHermiteSimpson &&
+      !all_points;
   t.control_interpolation = hs ? ocp::ControlInterpolation::kHermiteSimpson
                                : ocp::ControlInterpolation::kPiecewiseLinear;
-  const int step = hs ? 2 : 1;
+  const int step =
+      all_points ? 1 : transcription::StencilFor(s.scheme).points_per_interval;
   for (const auto& ph : s.phases) {
     ocp::PhaseTrajectory pt;
-    const int nodes = ph.mesh.num_intervals() + 1;
+    const int nodes = (ph.num_points() - 1) / step + 1;
     pt.t.resize(nodes);
     pt.x.resize(ph.x.rows(), nodes);
     pt.u.resize(ph.u.rows(), nodes);

@@ -19,10 +19,13 @@ namespace vertiplan::nlp {
 std::string ToCollocationProblem(const ocp::MultiPhaseProblem& problem,
                                  transcription::CollocationProblem& out);
 
-// Mesh points as nodes (Hermite-Simpson midpoint controls in u_mid), times
-// shifted by initial_time.
+// Mesh points as nodes (Hermite-Simpson midpoint controls in u_mid, control
+// interpolation kHermiteSimpson), times shifted by initial_time. With
+// all_points every collocation point (midpoints too) is a node and controls
+// are piecewise linear: they then stay inside convex control bounds between
+// nodes, which the quadratic Hermite-Simpson interpolant need not.
 ocp::Trajectory ToTrajectory(const transcription::CollocationSolution& solution,
-                             double initial_time);
+                             double initial_time, bool all_points = false);
 
 // Samples a trajectory (e.g. an SCP solution) as a guess on any mesh: states
 // linear between its nodes, controls by its interpolation.

@@ -4,3 +4,5 @@ vertiplan_add_gtest(NAME nlp_solver_test
   SOURCES nlp_solver_test.cc LIBS vertiplan_solver vertiplan_options)
 vertiplan_add_gtest(NAME nlp_cruise_descent_test
   SOURCES cruise_descent_nlp_test.cc LIBS vertiplan_solver vertiplan_options TIMEOUT 240)
+vertiplan_add_gtest(NAME nlp_vs_scp_test
+  SOURCES nlp_vs_scp_test.cc LIBS vertiplan_solver vertiplan_options TIMEOUT 240)
