@@ -153,6 +153,11 @@ bool IpoptProblem::intermediate_callback(
     cancelled_ = true;
     return false;
   }
+  if (settings_.deadline &&
+      std::chrono::steady_clock::now() >= *settings_.deadline) {
+    deadline_passed_ = true;
+    return false;
+  }
   return true;
 }
 

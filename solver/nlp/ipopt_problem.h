@@ -62,6 +62,7 @@ class IpoptProblem final : public Ipopt::TNLP {
                              Ipopt::IpoptCalculatedQuantities* ip_cq) override;
 
   bool cancelled() const { return cancelled_; }
+  bool deadline_passed() const { return deadline_passed_; }
 
  private:
   transcription::Collocation& nlp_;
@@ -69,6 +70,7 @@ class IpoptProblem final : public Ipopt::TNLP {
   Eigen::VectorXd start_, lambda_, z_lower_, z_upper_;
   Result& result_;
   bool cancelled_ = false;
+  bool deadline_passed_ = false;
 };
 
 }  // namespace vertiplan::nlp

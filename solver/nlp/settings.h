@@ -1,6 +1,8 @@
 #pragma once
 
+#include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "solver/transcription/collocation_scheme.h"
@@ -26,8 +28,10 @@ struct Settings {
       1e-4;             // [mu_init] for starts near a solution (InitialGuess)
   int print_level = 0;  // [print_level] 0 is silent; the banner is always off
   // Polled at every Ipopt iteration; returning true stops the solve
-  // (kCancelled). Deadlines are cancellation decided by the caller's clock.
+  // (kCancelled).
   std::function<bool()> cancel;
+  // Checked at every Ipopt iteration; once passed the solve stops (kTimeLimit).
+  std::optional<std::chrono::steady_clock::time_point> deadline;
 
   std::string Validate() const;
 };

@@ -16,8 +16,10 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-Status MapStatus(Ipopt::ApplicationReturnStatus s, bool cancelled) {
+Status MapStatus(Ipopt::ApplicationReturnStatus s, bool cancelled,
+                 bool deadline) {
   if (cancelled) return Status::kCancelled;
+  if (deadline) return Status::kTimeLimit;
   switch (s) {
     case Ipopt::Solve_Succeeded:
       return Status::kSolved;
@@ -138,7 +140,7 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
       app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(tnlp));
   const auto t2 = Clock::now();
   result.timings.solve_seconds = Seconds(t1, t2);
-  result.status = MapStatus(s, tnlp->cancelled());
+  result.status = MapStatus(s, tnlp->cancelled(), tnlp->deadline_passed());
   result.message = "ipopt status " + std::to_string(static_cast<int>(s));
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
       IsValid(stats)) {

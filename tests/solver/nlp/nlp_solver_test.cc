@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "solver/nlp/interval_error.h"
+#include "solver/nlp/mesh_refinement.h"
 #include "solver/nlp/solver.h"
 #include "tests/solver/nlp/test_problems.h"
 
@@ -117,6 +121,61 @@ TEST(NlpSolver, CancelCallbackStopsTheSolve) {
   EXPECT_EQ(r.status, Status::kCancelled);
   EXPECT_EQ(calls, 3);
   EXPECT_EQ(r.history.size(), 3u);
+}
+
+TEST(NlpSolver, PassedDeadlineStopsAtFirstIteration) {
+  const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
+  Settings s;
+  s.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  InitialGuess g;
+  g.durations = {1.0};
+  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
+                  Eigen::Ref<Eigen::VectorXd> u) {
+    x << 2.0 * t, 1.0 * t, 4.0 * t;
+    u << 1.0;
+  };
+  const Result r = Solve(pr, {PhaseMesh::Uniform(30)}, s, g);
+  EXPECT_EQ(r.status, Status::kTimeLimit);
+  EXPECT_EQ(r.history.size(), 1u);
+}
+
+TEST(MeshRefinement, BrachistochroneMeetsToleranceByReintegration) {
+  const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
+  InitialGuess g;
+  g.durations = {1.0};
+  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
+                  Eigen::Ref<Eigen::VectorXd> u) {
+    x << 2.0 * t, 1.0 * t, 4.0 * t;
+    u << 1.0;
+  };
+  MeshRefinementSettings m;
+  m.tolerance = 1e-7;
+  const RefinementResult r =
+      SolveWithMeshRefinement(pr, {PhaseMesh::Uniform(4)}, Settings{}, m, g);
+  ASSERT_TRUE(r.is_solved()) << r.message;
+  EXPECT_GT(r.passes.size(), 1u);
+  EXPECT_LE(r.max_error, 1e-7);
+  EXPECT_LE(MaxError(IntervalErrors(pr, r.final.solution)), 1e-7);
+  // Only intervals that missed the tolerance were split: the mesh is not
+  // uniform.
+  const auto& f = r.final.solution.phases[0].mesh.fractions;
+  EXPECT_GT(*std::max_element(f.begin(), f.end()),
+            *std::min_element(f.begin(), f.end()));
+  const double exact = testing::BrachistochroneTime(2.0, 1.0, 9.81);
+  EXPECT_NEAR(r.final.objective, exact, 1e-6 * exact);
+  // The error estimate falls pass after pass.
+  EXPECT_LT(r.passes.back().max_error, r.passes.front().max_error);
+
+  m.max_passes = 1;
+  const RefinementResult one =
+      SolveWithMeshRefinement(pr, {PhaseMesh::Uniform(4)}, Settings{}, m, g);
+  EXPECT_EQ(one.status, Status::kMeshNotConverged);
+  EXPECT_GT(one.max_error, 1e-7);
+  m.tolerance = -1.0;
+  EXPECT_EQ(
+      SolveWithMeshRefinement(pr, {PhaseMesh::Uniform(4)}, Settings{}, m, g)
+          .status,
+      Status::kInvalidInput);
 }
 
 TEST(NlpSolver, InvalidInputsAreReportedNotThrown) {
