@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "solver/models/ehang184.h"
-#include "solver/nlp/ocp_adapter.h"
+#include "solver/nlp/ocp_solve.h"
 #include "solver/ocp/running_cost.h"
 
 namespace vertiplan::missions {
@@ -148,12 +148,6 @@ CruiseDescentNlpResult SolveCruiseDescentNlp(
       return out;
     }
     const ocp::MultiPhaseProblem problem = BuildCruiseDescentThrustPitch(spec);
-    transcription::CollocationProblem cp;
-    if (std::string m = nlp::ToCollocationProblem(problem, cp); !m.empty()) {
-      out.refinement.status = nlp::Status::kInvalidInput;
-      out.refinement.message = m;
-      return out;
-    }
     // Straight-line guess: the SCP setup's, with hover thrust and zero pitch.
     ocp::Trajectory start;
     if (options.warm_start != nullptr) {
@@ -165,32 +159,23 @@ CruiseDescentNlpResult SolveCruiseDescentNlp(
       s.convexification = Convexification::kQuadratic;
       start = ToThrustPitch(BuildCruiseDescent(s).guess);
     }
-    if (std::string m = start.Validate(problem); !m.empty()) {
-      out.refinement.status = nlp::Status::kInvalidInput;
-      out.refinement.message = "warm_start." + m;
-      return out;
-    }
-    nlp::InitialGuess guess = nlp::GuessFromTrajectory(start);
-    guess.near_solution = options.warm_start != nullptr;
-    std::vector<transcription::PhaseMesh> meshes = {
-        transcription::PhaseMesh::Uniform(options.cruise_intervals),
-        transcription::PhaseMesh::Uniform(options.descent_intervals)};
-    nlp::MeshRefinementSettings mesh = options.mesh;
-    if (!options.refine) mesh.max_passes = 1;
-    out.refinement =
-        nlp::SolveWithMeshRefinement(cp, meshes, options.settings, mesh, guess);
-    if (!options.refine && out.refinement.final.is_solved()) {
-      out.refinement.status = out.refinement.final.status;
-    }
-    const auto& sol = out.refinement.final.solution;
-    if (!sol.phases.empty()) {
-      out.trajectory = nlp::ToTrajectory(sol, problem.initial_time);
+    nlp::OcpSolveOptions o;
+    o.settings = options.settings;
+    o.mesh = options.mesh;
+    o.refine = options.refine;
+    o.initial_intervals = {options.cruise_intervals, options.descent_intervals};
+    o.near_solution = options.warm_start != nullptr;
+    o.verify = options.verify;
+    nlp::OcpSolveResult r = nlp::SolveOcp(problem, start, o);
+    out.refinement = std::move(r.refinement);
+    out.trajectory = std::move(r.trajectory);
+    // The plan as returned (Hermite-Simpson control interpolant). Linear
+    // controls through all collocation points were measured to fly worse.
+    out.certificate = std::move(r.certificate);
+    if (!out.refinement.final.solution.phases.empty()) {
       out.half_thrust_squared = out.refinement.final.objective;
       out.thrust_squared_integral = ThrustSquaredIntegral(out.trajectory, true);
-      out.transition_time = sol.phases[0].duration;
-      // The plan as returned (Hermite-Simpson control interpolant). Linear
-      // controls through all collocation points were measured to fly worse.
-      out.certificate = verify::Verify(problem, out.trajectory, options.verify);
+      out.transition_time = out.refinement.final.solution.phases[0].duration;
     }
   } catch (const std::exception& e) {
     out.refinement.status = nlp::Status::kNumericalFailure;

@@ -181,6 +181,8 @@ std::string Collocation::Setup(const CollocationProblem& problem,
     lay.tau.back() = 1.0;
     ProbeSparsity(lay, *ph.functions);
     lay.F.setZero(lay.nf, lay.points);
+    lay.z.resize(lay.nz);
+    lay.out.resize(lay.nf);
     lay.J.setZero(lay.nf, lay.nz * lay.points);
     max_nf = std::max(max_nf, lay.nf);
   }
@@ -305,12 +307,12 @@ void Collocation::EnsureValues(const double* v) {
   for (size_t p = 0; p < layout_.size(); ++p) {
     PhaseLayout& lay = layout_[p];
     const NodeFunctions& fn = *problem_->phases[p].functions;
-    Eigen::VectorXd z(lay.nz), out(lay.nf);
+    // Scratch sized in Setup: this runs at every Ipopt evaluation.
     for (int j = 0; j < lay.points; ++j) {
-      z = Eigen::Map<const Eigen::VectorXd>(
+      lay.z = Eigen::Map<const Eigen::VectorXd>(
           v + point_index(static_cast<int>(p), j), lay.nz);
-      fn.Evaluate(z, out);
-      lay.F.col(j) = out;
+      fn.Evaluate(lay.z, lay.out);
+      lay.F.col(j) = lay.out;
     }
   }
   values_valid_ = true;

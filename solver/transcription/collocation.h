@@ -96,6 +96,7 @@ class Collocation {
     std::vector<int> cross_pattern;  // z columns of f and L
     // Cache of node values F (nf x points) and Jacobians (nf x nz*points).
     Eigen::MatrixXd F, J;
+    Eigen::VectorXd z, out;  // scratch of the double evaluations
   };
 
   template <class Sink>

@@ -151,6 +151,26 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, CruiseDescentNlp, ::testing::Values(1, 2),
                            return "scenario" + std::to_string(info.param);
                          });
 
+TEST(CruiseDescentNlpInputs, InvalidOptionsAndWarmStartsAreRejected) {
+  CruiseDescentNlpOptions opt;
+  opt.cruise_intervals = 0;
+  auto r = SolveCruiseDescentNlp(CruiseDescentSpec::Scenario1(), opt);
+  EXPECT_EQ(r.refinement.status, nlp::Status::kInvalidInput);
+  EXPECT_NE(r.refinement.message.find("intervals"), std::string::npos);
+  ocp::Trajectory one_phase;
+  one_phase.phases.resize(1);
+  opt = CruiseDescentNlpOptions{};
+  opt.warm_start = &one_phase;
+  r = SolveCruiseDescentNlp(CruiseDescentSpec::Scenario1(), opt);
+  EXPECT_EQ(r.refinement.status, nlp::Status::kInvalidInput);
+  EXPECT_NE(r.refinement.message.find("guess"), std::string::npos);
+  CruiseDescentSpec bad = CruiseDescentSpec::Scenario1();
+  bad.rta_s = -1.0;
+  EXPECT_EQ(
+      SolveCruiseDescentNlp(bad, CruiseDescentNlpOptions{}).refinement.status,
+      nlp::Status::kInvalidInput);
+}
+
 TEST(CruiseDescentNlpDerivatives, JacobianAndHessianMatchFiniteDifferences) {
   const ocp::MultiPhaseProblem problem =
       BuildCruiseDescentThrustPitch(CruiseDescentSpec{});
