@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(vertiplan VERSION 0.1.0 LANGUAGES CXX)
+project(vertiplan VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,6 +20,7 @@ include(cmake/Dependencies.cmake)
 include(cmake/ProjectOptions.cmake)
 
 # Layering: solver <- api <- service. Each layer links only the one below it.
+add_subdirectory(proto)
 add_subdirectory(solver)
 add_subdirectory(api)
 add_subdirectory(service)

@@ -23,7 +23,7 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/build_info.h.in
 add_library(vertiplan_service STATIC ${SERVICE_SOURCES})
 target_link_libraries(vertiplan_service
   PUBLIC vertiplan_api spdlog::spdlog fmt::fmt prometheus-cpp::core
-         PkgConfig::HTTPLIB CycloneDDS::ddsc Threads::Threads)
+         PkgConfig::HTTPLIB CycloneDDS::ddsc vertiplan_dds_types Threads::Threads)
 
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
 add_executable(vertiplan ${APP_SOURCES})
