@@ -29,6 +29,21 @@ const nlohmann::json* ArrayOf(const nlohmann::json& phase,
   return nullptr;
 }
 
+std::string StringOr(const nlohmann::json& j, const char* key,
+                     const std::string& fallback) {
+  if (!j.is_object()) return fallback;
+  auto it = j.find(key);
+  if (it != j.end() && it->is_string()) return it->get<std::string>();
+  return fallback;
+}
+
+const nlohmann::json& MemberOrNull(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json kNull;
+  if (!j.is_object()) return kNull;
+  auto it = j.find(key);
+  return it == j.end() ? kNull : *it;
+}
+
 double At(const nlohmann::json* arr, size_t i) {
   if (arr == nullptr || i >= arr->size() || !(*arr)[i].is_number()) return 0.0;
   return (*arr)[i].get<double>();
@@ -83,22 +98,17 @@ ResultSample::ResultSample(const std::string& request_id,
                            const nlohmann::json& response) {
   CopyBounded(sample_.request_id, request_id);
   CopyBounded(sample_.site_id, site_id);
-  std::string status = response.value("status", std::string("internal"));
-  if (response.contains("code") && response["code"].is_string()) {
-    status = response["code"].get<std::string>();  // a problem+json body
-  }
+  // A problem+json body carries its code in "code" (its "status" is HTTP's).
+  std::string status =
+      StringOr(response, "code", StringOr(response, "status", "internal"));
   WireStatus ws = WireStatusOf(status);
   sample_.status_code = static_cast<int32_t>(ws);
   CopyBounded(sample_.status, status);
-  std::string message;
-  if (response.contains("message") && response["message"].is_string()) {
-    message = response["message"].get<std::string>();
-  } else if (response.contains("detail") && response["detail"].is_string()) {
-    message = response["detail"].get<std::string>();
-  }
+  std::string message =
+      StringOr(response, "message", StringOr(response, "detail", ""));
   CopyBounded(sample_.message, message);
 
-  const nlohmann::json report = response.value("report", nlohmann::json());
+  const nlohmann::json& report = MemberOrNull(response, "report");
   sample_.objective =
       report.is_object() ? NumberOr(report, "objective", 0.0) : 0.0;
   sample_.energy_j =
@@ -109,9 +119,10 @@ ResultSample::ResultSample(const std::string& request_id,
           : 0;
   sample_.solve_time_s =
       report.is_object() ? NumberOr(report, "solve_time_s", 0.0) : 0.0;
-  const nlohmann::json cert = response.value("certificate", nlohmann::json());
+  const nlohmann::json& cert = MemberOrNull(response, "certificate");
   if (cert.is_object()) {
-    sample_.certificate.passed = cert.value("passed", false);
+    const nlohmann::json& passed = MemberOrNull(cert, "passed");
+    sample_.certificate.passed = passed.is_boolean() && passed.get<bool>();
     sample_.certificate.terminal_position_error_m =
         NumberOr(cert, "terminal_position_error_m", 0.0);
     sample_.certificate.terminal_velocity_error_mps =
@@ -120,14 +131,14 @@ ResultSample::ResultSample(const std::string& request_id,
         NumberOr(cert, "max_bound_violation_rel", 0.0);
   }
 
-  const nlohmann::json traj = response.value("trajectory", nlohmann::json());
+  const nlohmann::json& traj = MemberOrNull(response, "trajectory");
   if (traj.is_object() && traj.contains("phases") &&
       traj["phases"].is_array()) {
     const size_t max_phases = 16;
     for (const auto& ph : traj["phases"]) {
       if (phases_.size() == max_phases || !ph.is_object()) break;
       Phase out;
-      out.name = ph.value("name", std::string());
+      out.name = StringOr(ph, "name", "");
       const auto* t = ArrayOf(ph, {"t", "time_s"});
       const size_t n = std::min<size_t>(t ? t->size() : 0, 8192);
       const auto* px = ArrayOf(ph, {"x", "north", "px"});
