@@ -45,6 +45,9 @@ const std::vector<Field>& Fields() {
       {"warm_start_ttl_s", &ServiceConfig::warm_start_ttl_s},
       {"warm_start_snapshot", &ServiceConfig::warm_start_snapshot},
       {"warm_start_snapshot_path", &ServiceConfig::warm_start_snapshot_path},
+      {"dds_enabled", &ServiceConfig::dds_enabled},
+      {"dds_instance_id", &ServiceConfig::dds_instance_id},
+      {"dds_sites", &ServiceConfig::dds_sites},
   };
   return fields;
 }
@@ -302,7 +305,29 @@ std::string ServiceConfig::Validate() const {
     return "warm_start_snapshot_path: must be set when warm_start_snapshot "
            "is true";
   }
+  if (dds_instance_id.size() > 64) {
+    return "dds_instance_id: must be at most 64 characters";
+  }
+  for (const auto& site : DdsSites()) {
+    if (site.size() > 64 || site.find_first_of("*?[]/ ") != std::string::npos) {
+      return "dds_sites: \"" + site +
+             "\" must be at most 64 characters without * ? [ ] / or spaces";
+    }
+  }
   return "";
+}
+
+std::vector<std::string> ServiceConfig::DdsSites() const {
+  std::vector<std::string> out;
+  std::stringstream list(dds_sites);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    auto b = item.find_first_not_of(" \t");
+    auto e = item.find_last_not_of(" \t");
+    if (b == std::string::npos) continue;
+    out.push_back(item.substr(b, e - b + 1));
+  }
+  return out;
 }
 
 nlohmann::json ServiceConfig::ToJson() const {

@@ -51,6 +51,15 @@ struct ServiceConfig {
   // Snapshot the cache to this file on shutdown and reload it at start.
   bool warm_start_snapshot = false;
   std::string warm_start_snapshot_path = "vertiplan-warmstart.json";
+  // DDS transport for fleet managers (needs CYCLONEDDS_URI to name a
+  // loopback/unicast-only Cyclone config; the daemon refuses to start
+  // without one).
+  bool dds_enabled = false;
+  // Key of this instance's ServiceStatus; "" = "vertiplan-<pid>".
+  std::string dds_instance_id = "";
+  // Comma-separated site ids this instance serves (partitions vp/<site>);
+  // "" = every site.
+  std::string dds_sites = "";
 
   // "" or a message naming the bad field and the rule.
   std::string Validate() const;
@@ -61,6 +70,8 @@ struct ServiceConfig {
   int ListenPort() const;
   // workers with 0 resolved to the number of cores.
   int EffectiveWorkers() const;
+  // dds_sites split on commas, blanks dropped.
+  std::vector<std::string> DdsSites() const;
 };
 
 // Where the layers of a configuration come from.

@@ -3,6 +3,8 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include "service/build_info.h"
+#include "service/dds/dds_bridge.h"
 #include "service/http_routes.h"
 #include "service/logging.h"
 
@@ -64,6 +66,20 @@ std::string Daemon::Start() {
            " (address in use or not local?)";
   }
 
+  if (config_.dds_enabled) {
+    dds_ = std::make_unique<DdsBridge>(ctx_.get());
+    DdsBridge* bridge = dds_.get();
+    ctx_->scheduler.SetFinishObserver(
+        [bridge](const std::shared_ptr<Job>& job) {
+          bridge->OnJobFinished(job);
+        });
+    std::string err = dds_->Start(config_, build_info::kVersion);
+    if (!err.empty()) {
+      dds_.reset();
+      server_.reset();
+      return err;
+    }
+  }
   ctx_->scheduler.Start();
   started_ = true;
   http_thread_ = std::thread([this] {
@@ -104,6 +120,7 @@ void Daemon::Shutdown(const std::string& reason) {
     shutdown_started_ = true;
   }
   ctx_->draining.store(true);
+  if (dds_) dds_->StopIntake();
   auto t0 = std::chrono::steady_clock::now();
   logging::Info("draining", {{"reason", reason},
                              {"queued", ctx_->queue.size()},
@@ -123,6 +140,7 @@ void Daemon::Shutdown(const std::string& reason) {
                              std::chrono::seconds(30));
   }
   ctx_->scheduler.Stop();
+  if (dds_) dds_->Stop();
   housekeeping_stop_.store(true);
   if (housekeeping_thread_.joinable()) housekeeping_thread_.join();
   server_->stop();

@@ -16,6 +16,8 @@ class Server;
 
 namespace vertiplan::service {
 
+class DdsBridge;
+
 // The planning daemon: HTTP transport, scheduler with its worker pool, job
 // store, warm-start cache, metrics. Start() binds and starts every thread;
 // Shutdown() drains and stops them (from any thread, e.g. the signal
@@ -42,6 +44,7 @@ class Daemon {
   ServiceConfig config_;
   std::unique_ptr<ServiceContext> ctx_;
   std::unique_ptr<httplib::Server> server_;
+  std::unique_ptr<DdsBridge> dds_;  // when config.dds_enabled
   std::thread http_thread_;
   std::thread housekeeping_thread_;
   int port_ = -1;

@@ -36,6 +36,12 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                    .Name("vertiplan_rejected_total")
                    .Help("Requests refused at admission or expired, by reason")
                    .Register(reg);
+  auto& dds_matched = BuildGauge()
+                          .Name("vertiplan_dds_matched_endpoints")
+                          .Help("DDS endpoints matched by the daemon, by role")
+                          .Register(reg);
+  dds_writers_ = &dds_matched.Add({{"role", "request_writers"}});
+  dds_readers_ = &dds_matched.Add({{"role", "result_readers"}});
   queue_depth_ = &BuildGauge()
                       .Name("vertiplan_queue_depth")
                       .Help("Jobs waiting for a worker")

@@ -32,6 +32,9 @@ class Metrics {
   prometheus::Counter& cache_hits() { return *cache_hits_; }
   prometheus::Counter& cache_misses() { return *cache_misses_; }
   prometheus::Gauge& cache_entries() { return *cache_entries_; }
+  // DDS endpoints matched by the daemon's request reader and result writers.
+  prometheus::Gauge& dds_matched_request_writers() { return *dds_writers_; }
+  prometheus::Gauge& dds_matched_result_readers() { return *dds_readers_; }
 
   // Prometheus text exposition format 0.0.4.
   std::string Serialize() const;
@@ -51,6 +54,8 @@ class Metrics {
   prometheus::Counter* cache_hits_;
   prometheus::Counter* cache_misses_;
   prometheus::Gauge* cache_entries_;
+  prometheus::Gauge* dds_writers_;
+  prometheus::Gauge* dds_readers_;
 };
 
 }  // namespace vertiplan::service

@@ -230,6 +230,7 @@ bool Scheduler::Finish(const std::shared_ptr<Job>& job, JobState state,
     metrics_->CountRequest(job->transport, std::string(JobStateName(state)));
     metrics_->ObserveRequestDuration(total_s);
   }
+  if (finish_observer_) finish_observer_(job);
   return true;
 }
 

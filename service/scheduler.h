@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -54,6 +55,14 @@ class Scheduler {
   bool Finish(const std::shared_ptr<Job>& job, JobState state,
               nlohmann::json result, const std::string& error);
 
+  // Called once for every job that becomes terminal, after waiters are woken,
+  // on the thread that finished it (a worker, the housekeeper, a canceller).
+  // Must not block. Set before Start().
+  using FinishObserver = std::function<void(const std::shared_ptr<Job>&)>;
+  void SetFinishObserver(FinishObserver observer) {
+    finish_observer_ = std::move(observer);
+  }
+
  private:
   void WorkerLoop();
   void RunJob(const std::shared_ptr<Job>& job);
@@ -72,6 +81,7 @@ class Scheduler {
   std::mutex running_mu_;
   std::vector<std::shared_ptr<Job>> running_;
   std::condition_variable idle_cv_;
+  FinishObserver finish_observer_;
 };
 
 // Maps a v1 response "status" to the job's terminal state: a plan came back
