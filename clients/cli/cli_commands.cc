@@ -14,11 +14,11 @@
 
 namespace vertiplan::cli {
 
-using nlohmann::json;
 using client::Client;
 using client::ClientError;
 using client::ClientOptions;
 using client::Job;
+using nlohmann::json;
 
 namespace {
 
@@ -151,8 +151,7 @@ int RunSubmit(const GlobalArgs& g, const std::string& file, bool wait,
     job = *done.value;
   }
   if (!g.json && !job.done()) {
-    out << "accepted " << job.id << " (" << client::ToString(job.state)
-        << ")";
+    out << "accepted " << job.id << " (" << client::ToString(job.state) << ")";
     if (!sub.value->location.empty()) out << " at " << sub.value->location;
     out << '\n';
     return kExitOk;
@@ -272,8 +271,8 @@ int RunList(const GlobalArgs& g, const std::string& site,
   }
   for (const auto& j : *jobs.value) {
     const auto s = client::Summarise(j);
-    out << j.id << "  " << s.state << "  " << (s.status.empty() ? "-" : s.status)
-        << '\n';
+    out << j.id << "  " << s.state << "  "
+        << (s.status.empty() ? "-" : s.status) << '\n';
   }
   return kExitOk;
 }

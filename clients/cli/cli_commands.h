@@ -7,12 +7,12 @@
 namespace vertiplan::cli {
 
 // Exit codes of vertiplan-cli (also in its --help and docs/clients.md).
-inline constexpr int kExitOk = 0;          // done, plan status "ok"
-inline constexpr int kExitNotOk = 1;       // done, but failed/cancelled/...
-inline constexpr int kExitUsage = 2;       // bad arguments or input file
-inline constexpr int kExitDaemon = 3;      // the daemon answered an error
-inline constexpr int kExitTransport = 4;   // no usable answer (down, timeout)
-inline constexpr int kExitWriteFailed = 5; // --csv/--geojson could not write
+inline constexpr int kExitOk = 0;           // done, plan status "ok"
+inline constexpr int kExitNotOk = 1;        // done, but failed/cancelled/...
+inline constexpr int kExitUsage = 2;        // bad arguments or input file
+inline constexpr int kExitDaemon = 3;       // the daemon answered an error
+inline constexpr int kExitTransport = 4;    // no usable answer (down, timeout)
+inline constexpr int kExitWriteFailed = 5;  // --csv/--geojson could not write
 
 struct GlobalArgs {
   std::string url;

@@ -30,8 +30,7 @@ int main(int argc, char** argv) {
   auto* submit = app.add_subcommand("submit", "submit a plan request (JSON)");
   submit->add_option("FILE", file, "request file, - for stdin")->required();
   submit->add_flag("--wait", wait, "wait for the plan to finish");
-  submit->add_option("--timeout", wait_timeout_s,
-                     "seconds to wait with --wait")
+  submit->add_option("--timeout", wait_timeout_s, "seconds to wait with --wait")
       ->capture_default_str();
 
   auto* status = app.add_subcommand("status", "show a plan's state");
@@ -52,9 +51,10 @@ int main(int argc, char** argv) {
   result->add_option("--elevation", site.elevation_m, "site elevation, m");
   result->add_option("--heading", site.heading_deg,
                      "approach heading, degrees true");
-  result->add_option("--anchor", site.anchor,
-                     "end: the trajectory ends at the site; origin: its frame "
-                     "origin is the site")
+  result
+      ->add_option("--anchor", site.anchor,
+                   "end: the trajectory ends at the site; origin: its frame "
+                   "origin is the site")
       ->check(CLI::IsMember({"end", "origin"}))
       ->capture_default_str();
 

@@ -70,10 +70,10 @@ std::string SiteReferenceFromJson(const json& site, SiteReference* out) {
     double* value;
     bool required;
   };
-  for (const Field& f : {Field{"lat_deg", &s.lat_deg, true},
-                         Field{"lon_deg", &s.lon_deg, true},
-                         Field{"elevation_m", &s.elevation_m, false},
-                         Field{"heading_deg", &s.heading_deg, false}}) {
+  for (const Field& f :
+       {Field{"lat_deg", &s.lat_deg, true}, Field{"lon_deg", &s.lon_deg, true},
+        Field{"elevation_m", &s.elevation_m, false},
+        Field{"heading_deg", &s.heading_deg, false}}) {
     auto it = site.find(f.name);
     if (it == site.end()) {
       if (f.required) return std::string("site/") + f.name + ": required";
@@ -156,8 +156,10 @@ std::string ExportGeoJson(const json& plan_response, const SiteReference& site,
       east[i] = a * sp + c * cp;
       north[i] = a * cp - c * sp;
       const double lat = site.lat_deg + north[i] / r_meridian / kDegToRad;
+      // Mid-latitude: the parallel's radius where the displacement runs.
+      const double lat_mid = 0.5 * (lat0 + lat * kDegToRad);
       const double lon =
-          site.lon_deg + east[i] / (r_normal * std::cos(lat0)) / kDegToRad;
+          site.lon_deg + east[i] / (r_normal * std::cos(lat_mid)) / kDegToRad;
       coords.push_back({Round(lon, options.coordinate_decimals),
                         Round(lat, options.coordinate_decimals),
                         Round(site.elevation_m + l.up[i], 3)});
@@ -168,7 +170,8 @@ std::string ExportGeoJson(const json& plan_response, const SiteReference& site,
     const std::vector<double> dx = vx ? *vx : Differentiate(t, l.along);
     const std::vector<double> dy = vy ? *vy : Differentiate(t, l.cross);
     const std::vector<double> dz = vz ? *vz : Differentiate(t, l.up);
-    json ground = json::array(), vertical = json::array(), times = json::array();
+    json ground = json::array(), vertical = json::array(),
+         times = json::array();
     double max_ground = 0.0;
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double g = std::hypot(dx[i], dy[i]);
@@ -191,10 +194,10 @@ std::string ExportGeoJson(const json& plan_response, const SiteReference& site,
         {"altitude_end_m", site.elevation_m + l.up.back()},
         {"speeds_from", vx ? "trajectory" : "finite_differences"},
     };
-    features.push_back({{"type", "Feature"},
-                        {"geometry",
-                         {{"type", "LineString"}, {"coordinates", coords}}},
-                        {"properties", std::move(props)}});
+    features.push_back(
+        {{"type", "Feature"},
+         {"geometry", {{"type", "LineString"}, {"coordinates", coords}}},
+         {"properties", std::move(props)}});
   }
 
   json fc = {{"type", "FeatureCollection"}, {"features", std::move(features)}};

@@ -47,10 +47,12 @@ struct GeoJsonOptions {
 //
 // Frame: the trajectory's along-track x (and cross-track y, positive to the
 // right of the course; 0 when absent) and height z (or h) are rotated by
-// heading_deg into local east/north and converted to latitude and longitude
-// on a flat earth tangent at the reference point, with the WGS 84 meridional
-// and normal radii of curvature at its latitude. Good to well under a metre
-// over tens of kilometres; not meant for long-range routes.
+// heading_deg into local east/north metres and converted to latitude and
+// longitude on a flat earth: north / R_M and east / (R_N cos(mid-latitude)),
+// with the WGS 84 meridional (R_M) and normal (R_N) radii of curvature at
+// the reference latitude. Distances from the reference point hold to about
+// a metre over 20 km (tested against Vincenty's geodesic); the course bends
+// by about d tan(lat) / 2R (0.1 deg at 20 km, 48 N). Not for long routes.
 //
 // Properties per feature: phase, phase_index, t_start_s, t_end_s,
 // duration_s, t_s (per vertex), ground_speed_mps and vertical_speed_mps (per

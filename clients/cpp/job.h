@@ -9,8 +9,15 @@
 namespace vertiplan::client {
 
 // Job states of GET /v1/plans/{id}.
-enum class JobState { kQueued, kRunning, kSucceeded, kFailed, kCancelled,
-                      kExpired, kUnknown };
+enum class JobState {
+  kQueued,
+  kRunning,
+  kSucceeded,
+  kFailed,
+  kCancelled,
+  kExpired,
+  kUnknown
+};
 
 std::string_view ToString(JobState s);
 JobState JobStateFromString(std::string_view s);  // kUnknown if unrecognised

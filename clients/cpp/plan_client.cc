@@ -45,8 +45,8 @@ Client::Client(ClientOptions options) : options_(std::move(options)) {
   http_->set_read_timeout(options_.read_timeout_s, 0);
   http_->set_write_timeout(options_.read_timeout_s, 0);
   http_->set_keep_alive(true);
-  http_->set_default_headers({{"User-Agent", options_.user_agent},
-                              {"Accept", "application/json"}});
+  http_->set_default_headers(
+      {{"User-Agent", options_.user_agent}, {"Accept", "application/json"}});
 }
 
 Client::~Client() = default;
@@ -78,8 +78,8 @@ Outcome<Submission> Client::Submit(const json& request, int wait_s) {
     // The daemon holds the answer up to wait_s: read at least that long.
     http_->set_read_timeout(options_.read_timeout_s + wait_s, 0);
   }
-  auto r = http_->Post("/v1/plans", headers, request.dump(),
-                       "application/json");
+  auto r =
+      http_->Post("/v1/plans", headers, request.dump(), "application/json");
   http_->set_read_timeout(options_.read_timeout_s, 0);
   if (!r) return O::Fail(TransportError(r, options_.url));
   auto job = JobFrom(r->status, r->body, r->get_header_value("Retry-After"));
@@ -92,14 +92,16 @@ Outcome<Submission> Client::Submit(const json& request, int wait_s) {
 }
 
 Outcome<Job> Client::Get(const std::string& id) {
-  if (!http_) return Outcome<Job>::Fail(LocalError("invalid_argument", options_error_));
+  if (!http_)
+    return Outcome<Job>::Fail(LocalError("invalid_argument", options_error_));
   auto r = http_->Get("/v1/plans/" + PathEscape(id));
   if (!r) return Outcome<Job>::Fail(TransportError(r, options_.url));
   return JobFrom(r->status, r->body, r->get_header_value("Retry-After"));
 }
 
 Outcome<Job> Client::Cancel(const std::string& id) {
-  if (!http_) return Outcome<Job>::Fail(LocalError("invalid_argument", options_error_));
+  if (!http_)
+    return Outcome<Job>::Fail(LocalError("invalid_argument", options_error_));
   auto r = http_->Delete("/v1/plans/" + PathEscape(id));
   if (!r) return Outcome<Job>::Fail(TransportError(r, options_.url));
   if (r->status < 400 && r->body.empty()) return Get(id);
@@ -152,8 +154,8 @@ Outcome<RawResponse> Client::GetRaw(const std::string& path) {
   if (!http_) return O::Fail(LocalError("invalid_argument", options_error_));
   auto r = http_->Get(path);
   if (!r) return O::Fail(TransportError(r, options_.url));
-  return O::Ok(RawResponse{r->status, r->get_header_value("Content-Type"),
-                           r->body});
+  return O::Ok(
+      RawResponse{r->status, r->get_header_value("Content-Type"), r->body});
 }
 
 namespace {
@@ -210,7 +212,8 @@ Outcome<Job> Client::Wait(const std::string& id, const WaitOptions& wait,
         give_up) {
       std::string detail = "job " + id + " not finished after " +
                            std::to_string(wait.timeout_s) + " s";
-      if (last) detail += " (last state " + std::string(ToString(last->state)) + ")";
+      if (last)
+        detail += " (last state " + std::string(ToString(last->state)) + ")";
       return Outcome<Job>::Fail(LocalError("client_timeout", detail));
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(next_pause));

@@ -26,7 +26,9 @@ struct Outcome {
 
   bool ok() const { return value.has_value(); }
   static Outcome Ok(T v) { return Outcome{std::move(v), {}}; }
-  static Outcome Fail(ClientError e) { return Outcome{std::nullopt, std::move(e)}; }
+  static Outcome Fail(ClientError e) {
+    return Outcome{std::nullopt, std::move(e)};
+  }
 };
 
 // What POST /v1/plans answered.

@@ -102,8 +102,7 @@ std::string FormatSummary(const PlanSummary& s) {
       {"energy", s.energy_j ? Fmt(*s.energy_j / 1000.0, " kJ") : "-"},
       {"duration", Fmt(s.duration_s, " s")},
       {"iterations", s.iterations ? std::to_string(*s.iterations) : "-"},
-      {"certificate",
-       s.certified ? (*s.certified ? "passed" : "FAILED") : "-"},
+      {"certificate", s.certified ? (*s.certified ? "passed" : "FAILED") : "-"},
   };
   if (!s.error_code.empty()) rows.emplace_back("error", s.error_code);
   if (!s.message.empty()) rows.emplace_back("message", s.message);

@@ -11,8 +11,8 @@ namespace vertiplan::client {
 // Absent figures stay nullopt (printed as "-").
 struct PlanSummary {
   std::string id;
-  std::string state;        // job state
-  std::string status;       // result status ("ok", "deadline", ...)
+  std::string state;   // job state
+  std::string status;  // result status ("ok", "deadline", ...)
   std::string message;
   std::optional<double> objective;
   std::optional<double> energy_j;    // report "energy_j" / "energy_kwh"

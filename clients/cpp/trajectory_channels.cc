@@ -26,10 +26,10 @@ std::vector<double> ToVector(const json& v) {
 
 const json* NamesFor(const std::string& member, const json& phase,
                      const json& trajectory) {
-  const std::string key = (member == "u" || member == "controls" ||
-                           member == "control")
-                              ? "control_names"
-                              : "state_names";
+  const std::string key =
+      (member == "u" || member == "controls" || member == "control")
+          ? "control_names"
+          : "state_names";
   for (const json* src : {&phase, &trajectory}) {
     if (src->is_object()) {
       if (auto it = src->find(key); it != src->end() && it->is_array()) {
@@ -103,7 +103,8 @@ std::string ReadPhases(const json& trajectory,
   out->clear();
   for (std::size_t i = 0; i < phases.size(); ++i) {
     const json& p = *phases[i];
-    if (!p.is_object()) return "phase " + std::to_string(i) + " is not an object";
+    if (!p.is_object())
+      return "phase " + std::to_string(i) + " is not an object";
     PhaseChannels ch;
     ch.name = p.contains("name") && p["name"].is_string()
                   ? p["name"].get<std::string>()

@@ -22,7 +22,8 @@ struct PhaseChannels {
   std::map<std::string, std::vector<double>> series;
 
   std::size_t size() const;
-  const std::vector<double>* Find(std::initializer_list<const char*> names) const;
+  const std::vector<double>* Find(
+      std::initializer_list<const char*> names) const;
 };
 
 std::string NormaliseChannelName(const std::string& name);

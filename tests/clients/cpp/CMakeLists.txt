@@ -1,0 +1,6 @@
+vertiplan_add_gtest(NAME clients_cpp_test
+  SOURCES plan_client_test.cc geojson_export_test.cc plan_summary_test.cc
+          cli_commands_test.cc
+  LIBS vertiplan_options vertiplan_client vertiplan_cli_commands
+       PkgConfig::HTTPLIB
+  TIMEOUT 120)
