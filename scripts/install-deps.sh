@@ -16,6 +16,8 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   curl libxml2-utils python3
+  # deployment checks: manifest parsing and the Prometheus scrape test
+  python3-yaml prometheus
 )
 
 missing=()

@@ -44,7 +44,22 @@ const json* NamesFor(const std::string& member, const json& phase,
 // columns named by names.
 void AddRows(const json& rows, const json& names, std::size_t n,
              PhaseChannels* out) {
-  if (!rows.is_array() || rows.size() != n) return;
+  if (!rows.is_array()) return;
+  if (rows.size() == names.size() && rows.size() != n) {
+    // Component-major: one array of n samples per name.
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (!names[c].is_string() || !NumericArray(rows[c]) ||
+          rows[c].size() != n) {
+        return;
+      }
+    }
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      out->series.emplace(NormaliseChannelName(names[c].get<std::string>()),
+                          ToVector(rows[c]));
+    }
+    return;
+  }
+  if (rows.size() != n) return;
   for (const auto& row : rows) {
     if (!NumericArray(row) || row.size() != names.size()) return;
   }

@@ -16,6 +16,7 @@ namespace vertiplan::client {
 //   {"t": [...], "states": {"x": [...], ...}}              nested objects
 //   {"t": [...], "x": [[x, z, vx, vz], ...]} + "state_names" (on the phase
 //    or the trajectory; "u" + "control_names" likewise)    node rows
+//   {"t": [...], "x": [[x...], [z...], ...]} + "state_names"  component-major
 // Only series as long as "t" are kept.
 struct PhaseChannels {
   std::string name;  // the phase's "name", else its index
