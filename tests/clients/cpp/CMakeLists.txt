@@ -4,3 +4,9 @@ vertiplan_add_gtest(NAME clients_cpp_test
   LIBS vertiplan_options vertiplan_client vertiplan_cli_commands
        PkgConfig::HTTPLIB
   TIMEOUT 120)
+# Against the real daemon and the real vertiplan-cli executable.
+vertiplan_add_gtest(NAME clients_cpp_live_test
+  SOURCES live_daemon_test.cc
+  LIBS vertiplan_options vertiplan_client
+  TIMEOUT 120)
+add_dependencies(clients_cpp_live_test vertiplan vertiplan-cli)
