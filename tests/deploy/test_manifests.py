@@ -39,10 +39,17 @@ def load_all(path):
 def k8s_objects():
     objs = []
     for path in sorted(glob.glob(os.path.join(DEPLOY, "k8s", "*.yaml"))):
+        if os.path.basename(path) == "kustomization.yaml":
+            continue
         for d in load_all(path):
             d["_file"] = os.path.basename(path)
             objs.append(d)
     return objs
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
 
 
 def cpu_cores(q):
@@ -129,7 +136,7 @@ class Manifests(unittest.TestCase):
                 glob.glob(os.path.join(DEPLOY, "prometheus", "*.yml")):
             self.assertTrue(load_all(path), path)
         for o in self.objs:
-            if o["kind"] != "Kustomization":
+            if o["kind"] != "Namespace":
                 self.assertEqual(o["metadata"].get("namespace", kus["namespace"]),
                                  kus["namespace"], o["metadata"]["name"])
 
@@ -267,7 +274,7 @@ class Manifests(unittest.TestCase):
         want = ["%s-%d.%s.%s.svc.cluster.local" % (sts["metadata"]["name"], i, svc, ns)
                 for i in range(n)]
         self.assertEqual(peers, want)
-        loop = open(os.path.join(DEPLOY, "config", "cyclonedds-loopback.xml")).read()
+        loop = read(os.path.join(DEPLOY, "config", "cyclonedds-loopback.xml"))
         self.assertEqual(self.check_dds_xml(loop, "cyclonedds-loopback.xml"), ["127.0.0.1"])
         for w in self.workloads:
             spec = w["spec"]["template"]["spec"]
@@ -319,7 +326,7 @@ class Manifests(unittest.TestCase):
         for s in svcs.values():
             for p in s.get("ports", []):
                 self.assertTrue(str(p).startswith("127.0.0.1:"), p)
-        drain = json.load(open(os.path.join(DEPLOY, "docker", "vertiplan.json")))["drain_timeout_s"]
+        drain = json.loads(read(os.path.join(DEPLOY, "docker", "vertiplan.json")))["drain_timeout_s"]
         self.assertGreater(int(svcs["vertiplan"]["stop_grace_period"].rstrip("s")), drain)
         self.assertEqual(svcs["vertiplan"]["user"], "10001:10001")
         prom = load_all(os.path.join(DEPLOY, "prometheus", "prometheus.yml"))[0]
@@ -334,8 +341,12 @@ class Manifests(unittest.TestCase):
                                capture_output=True, text=True, timeout=60)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         rules = load_all(os.path.join(DEPLOY, "prometheus", "alerts.yml"))[0]
+        # Families without samples yet are not exposed, so take the names
+        # the daemon registers (service/metrics.cc) plus what it serves.
         _, text = http_get(self.daemon.url + "/metrics")
         exposed = set(re.findall(r"(?m)^# TYPE (\S+)", text))
+        with open(os.path.join(ROOT, "service", "metrics.cc")) as f:
+            exposed |= set(re.findall(r'\.Name\("(vertiplan_[a-z_]+)"\)', f.read()))
         for g in rules["groups"]:
             for rule in g["rules"]:
                 for name in re.findall(r"\b(vertiplan_[a-z_]+)", rule["expr"]):
@@ -343,7 +354,7 @@ class Manifests(unittest.TestCase):
                     self.assertIn(base, exposed, rule["alert"])
 
     def test_dockerfile_shape_and_runtime_package_step(self):
-        text = open(os.path.join(DEPLOY, "docker", "Dockerfile")).read()
+        text = read(os.path.join(DEPLOY, "docker", "Dockerfile"))
         froms = re.findall(r"(?m)^FROM (\S+)(?: AS (\S+))?", text)
         self.assertEqual(froms, [("debian:bookworm", "build"),
                                  ("debian:bookworm-slim", "runtime")])
@@ -354,7 +365,7 @@ class Manifests(unittest.TestCase):
         self.assertEqual(json.loads(ep), ["/usr/local/bin/vertiplan"])  # exec form
         hc = re.search(r"(?ms)^HEALTHCHECK .*?CMD (\[.*?\])$", text).group(1)
         self.assertIn("http://127.0.0.1:8080/health/live", json.loads(hc))
-        cfg = json.load(open(os.path.join(DEPLOY, "docker", "vertiplan.json")))
+        cfg = json.loads(read(os.path.join(DEPLOY, "docker", "vertiplan.json")))
         self.assertIn("EXPOSE %s" % cfg["listen"].rsplit(":", 1)[1], text)
         cmd = json.loads(re.search(r"(?m)^CMD (\[.+\])$", text).group(1))
         self.assertEqual(cmd[:3], ["serve", "--config", "/etc/vertiplan/vertiplan.json"])
@@ -363,12 +374,12 @@ class Manifests(unittest.TestCase):
                             daemon_binary()], capture_output=True, text=True, timeout=60)
         self.assertEqual(r.returncode, 0, r.stderr)
         pkgs = r.stdout.split()
-        for p in ("libcpp-httplib0.11", "libddsc0debian", "libstdc++6"):
+        for p in ("libcpp-httplib0.11", "libprometheus-cpp-core1.0", "libstdc++6"):
             self.assertIn(p, pkgs)
 
     def test_systemd_unit_verifies_and_outlasts_drain(self):
-        unit = open(os.path.join(DEPLOY, "systemd", "vertiplan.service")).read()
-        drain = json.load(open(os.path.join(DEPLOY, "systemd", "vertiplan.json")))["drain_timeout_s"]
+        unit = read(os.path.join(DEPLOY, "systemd", "vertiplan.service"))
+        drain = json.loads(read(os.path.join(DEPLOY, "systemd", "vertiplan.json")))["drain_timeout_s"]
         self.assertGreater(int(re.search(r"(?m)^TimeoutStopSec=(\d+)", unit).group(1)), drain)
         self.assertRegex(unit, r"(?m)^Environment=CYCLONEDDS_URI=file://")
         with tempfile.TemporaryDirectory() as tmp:

@@ -148,6 +148,7 @@ class PrometheusScrape(unittest.TestCase):
             finally:
                 prom.stop()
             self.assertEqual(prom.proc.returncode, 0, prom.log_text())
+            prom.log.close()
 
 
 if __name__ == "__main__":

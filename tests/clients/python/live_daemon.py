@@ -74,6 +74,8 @@ class LiveDaemon:
                 self.proc.kill()
                 self.proc.wait()
         self._reader.join(timeout=2)
+        if self.proc.stdout is not None:
+            self.proc.stdout.close()
         return self.proc.returncode
 
     def __enter__(self):

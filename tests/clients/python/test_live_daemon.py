@@ -69,11 +69,20 @@ class LiveDaemonTest(unittest.TestCase):
             self.assertEqual((cm.exception.status, cm.exception.code),
                              (404, "not_found"))
 
+    def invalid_count(self) -> float:
+        for line in self.c.metrics().splitlines():
+            if (line.startswith("vertiplan_requests_total{") and
+                    'outcome="invalid"' in line and 'transport="http"' in line):
+                return float(line.rsplit(" ", 1)[1])
+        return 0.0
+
     def test_list_and_metrics(self):
         self.assertIsInstance(self.c.list(state="succeeded"), list)
-        text = self.c.metrics()
-        self.assertIn("# TYPE vertiplan_requests_total counter", text)
-        self.assertIn("vertiplan_queue_depth", text)
+        before = self.invalid_count()
+        with self.assertRaises(VertiplanError):
+            self.c.submit({"site_id": "VP-A"})
+        self.assertEqual(self.invalid_count(), before + 1)
+        self.assertIn("# TYPE vertiplan_queue_depth gauge", self.c.metrics())
 
     def test_cli_exit_codes(self):
         env = dict(os.environ, PYTHONPATH=os.path.join(HERE, "..", "..", "..",
