@@ -179,19 +179,18 @@ namespace vertiplan::client {
 namespace {
 
 TEST(GeoJson, ComponentMajorMatrixWithPhaseStateNames) {
-  nlohmann::json r = {
-      {"trajectory",
-       {{"phases",
-         {{{"name", "p"},
-           {"t", {0.0, 1.0, 2.0, 3.0, 4.0}},
-           {"state_names", {"x", "z", "vx", "vz"}},
-           // 4 components x 5 samples (a square matrix would read as rows,
-           // as api/trajectory_csv.h does).
-           {"x",
-            {{0.0, 10.0, 20.0, 30.0, 40.0},
-             {5.0, 5.0, 5.0, 5.0, 5.0},
-             {10.0, 10.0, 10.0, 10.0, 10.0},
-             {0.0, 0.0, 0.0, 0.0, 0.0}}}}}}}}};
+  nlohmann::json r = {{"trajectory",
+                       {{"phases",
+                         {{{"name", "p"},
+                           {"t", {0.0, 1.0, 2.0, 3.0, 4.0}},
+                           {"state_names", {"x", "z", "vx", "vz"}},
+                           // 4 components x 5 samples (a square matrix would
+                           // read as rows, as api/trajectory_csv.h does).
+                           {"x",
+                            {{0.0, 10.0, 20.0, 30.0, 40.0},
+                             {5.0, 5.0, 5.0, 5.0, 5.0},
+                             {10.0, 10.0, 10.0, 10.0, 10.0},
+                             {0.0, 0.0, 0.0, 0.0, 0.0}}}}}}}}};
   nlohmann::json fc;
   ASSERT_EQ(ExportGeoJson(r, Site(0.0), {}, &fc), "");
   const auto& props = fc["features"][0]["properties"];

@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <sstream>
 #include <thread>
 
 #include "clients/cpp/plan_client.h"
@@ -21,7 +22,8 @@ class LiveDaemon : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ::setenv("CYCLONEDDS_URI",
-             "file://" VERTIPLAN_SOURCE_DIR "/deploy/config/cyclonedds-loopback.xml",
+             "file://" VERTIPLAN_SOURCE_DIR
+             "/deploy/config/cyclonedds-loopback.xml",
              1);
     daemon_ = new service::testing::DaemonProcess({"--workers", "1"});
   }
@@ -29,7 +31,9 @@ class LiveDaemon : public ::testing::Test {
     delete daemon_;
     daemon_ = nullptr;
   }
-  void SetUp() override { ASSERT_GT(daemon_->port(), 0) << "daemon did not start"; }
+  void SetUp() override {
+    ASSERT_GT(daemon_->port(), 0) << "daemon did not start";
+  }
 
   static std::string Url() {
     return "http://127.0.0.1:" + std::to_string(daemon_->port());
@@ -49,6 +53,21 @@ class LiveDaemon : public ::testing::Test {
     return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
   }
 
+  // vertiplan_requests_total{transport="http",outcome="invalid"}, 0 if absent.
+  static double InvalidCount(Client& c) {
+    auto m = c.GetRaw("/metrics");
+    if (!m.ok()) return -1;
+    std::istringstream in(m.value->body);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("vertiplan_requests_total{", 0) == 0 &&
+          line.find("outcome=\"invalid\"") != std::string::npos &&
+          line.find("transport=\"http\"") != std::string::npos) {
+        return std::stod(line.substr(line.rfind(' ') + 1));
+      }
+    }
+    return 0;
+  }
+
   static service::testing::DaemonProcess* daemon_;
 };
 service::testing::DaemonProcess* LiveDaemon::daemon_ = nullptr;
@@ -63,7 +82,8 @@ TEST_F(LiveDaemon, HealthVersionMissionsAndMetrics) {
     auto r = c.GetRaw("/health/ready");
     ASSERT_TRUE(r.ok());
     ready = r.value->http_status;
-    if (ready != 200) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (ready != 200)
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_EQ(ready, 200);
   auto version = c.Version();
@@ -72,7 +92,7 @@ TEST_F(LiveDaemon, HealthVersionMissionsAndMetrics) {
   EXPECT_TRUE(c.Missions().ok());
   auto metrics = c.GetRaw("/metrics");
   ASSERT_TRUE(metrics.ok());
-  EXPECT_NE(metrics.value->body.find("# TYPE vertiplan_requests_total counter"),
+  EXPECT_NE(metrics.value->body.find("# TYPE vertiplan_queue_depth gauge"),
             std::string::npos);
 }
 
@@ -82,14 +102,17 @@ TEST_F(LiveDaemon, RejectedRequestSurfacesCodePointerAndRequestId) {
                         {"site_id", "VP-A"},
                         {"vehicle", "ehang184"},
                         {"mission", {{"kind", "no_such_kind"}}}};
+  const double before = InvalidCount(c);
   auto sub = c.Submit(request, 2);
   ASSERT_FALSE(sub.ok());
+  EXPECT_EQ(InvalidCount(c), before + 1);
   EXPECT_TRUE(sub.error.http_status == 400 || sub.error.http_status == 422)
       << sub.error.ToString();
   EXPECT_EQ(sub.error.code, "unknown_mission_kind");
   EXPECT_EQ(sub.error.request_id, "client-live-1");
   bool pointer = false;
-  for (const auto& e : sub.error.errors) pointer |= e.pointer == "/mission/kind";
+  for (const auto& e : sub.error.errors)
+    pointer |= e.pointer == "/mission/kind";
   EXPECT_TRUE(pointer) << sub.error.ToString();
 }
 
@@ -114,8 +137,10 @@ TEST_F(LiveDaemon, CliExitCodesAndUrlFromEnvironment) {
   auto [rc2, out2] = Run("VERTIPLAN_URL=" + Url() + " " + cli + " --json list");
   EXPECT_EQ(rc2, 0) << out2;
   EXPECT_TRUE(json::parse(out2, nullptr, false).is_array()) << out2;
-  auto [rc3, out3] = Run(cli + " --url " + Url() + " submit " VERTIPLAN_SOURCE_DIR
-                         "/tests/clients/data/unknown_kind_request.json --wait");
+  auto [rc3, out3] =
+      Run(cli + " --url " + Url() +
+          " submit " VERTIPLAN_SOURCE_DIR
+          "/tests/clients/data/unknown_kind_request.json --wait");
   EXPECT_EQ(rc3, 3) << out3;
   EXPECT_NE(out3.find("unknown_mission_kind"), std::string::npos) << out3;
   EXPECT_NE(out3.find("/mission/kind"), std::string::npos) << out3;
