@@ -5,14 +5,20 @@
 set -eu
 [ "$#" -gt 0 ] || { echo "usage: $0 BINARY..." >&2; exit 2; }
 libs=$(for b in "$@"; do ldd "$b"; done | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u)
+[ -n "$libs" ] || { echo "runtime-packages: no shared libraries found" >&2; exit 1; }
+# dpkg records paths as installed; with /usr merged a library may be known
+# under /lib or /usr/lib, by its link name or its target. One query for all.
+candidates=$(for lib in $libs; do
+  real=$(readlink -f "$lib")
+  for p in "$lib" "$real"; do echo "$p"; echo "${p#/usr}"; echo "/usr${p#/usr}"; done
+done | sort -u)
+# shellcheck disable=SC2086
+owned=$(dpkg-query -S $candidates 2>/dev/null || true)
 for lib in $libs; do
   real=$(readlink -f "$lib")
-  # dpkg records paths as installed; try the link, its target and the
-  # /usr-merged variants.
-  pkg=""
-  for p in "$lib" "$real" "${lib#/usr}" "${real#/usr}" "/usr$lib" "/usr$real"; do
-    pkg=$(dpkg-query -S "$p" 2>/dev/null | head -n1 | cut -d: -f1) && [ -n "$pkg" ] && break
-  done
+  pkg=$(printf '%s\n' "$owned" | awk -F': ' -v a="$lib" -v b="$real" '
+    { p = $2; sub(/^\/usr/, "", p); x = a; sub(/^\/usr/, "", x); y = b; sub(/^\/usr/, "", y)
+      if (p == x || p == y) { split($1, n, ":"); print n[1]; exit } }')
   if [ -z "$pkg" ]; then
     echo "runtime-packages: no package owns $lib" >&2
     exit 1

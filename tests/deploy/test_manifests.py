@@ -369,6 +369,14 @@ class Manifests(unittest.TestCase):
         self.assertIn("EXPOSE %s" % cfg["listen"].rsplit(":", 1)[1], text)
         cmd = json.loads(re.search(r"(?m)^CMD (\[.+\])$", text).group(1))
         self.assertEqual(cmd[:3], ["serve", "--config", "/etc/vertiplan/vertiplan.json"])
+        # The build stage configures exactly like scripts/run.sh.
+        def cmake_flags(t):
+            i = t.find("cmake -S .")
+            self.assertGreaterEqual(i, 0, "cmake configure line")
+            line = re.split(r"(?<!\\)\n", t[i:], maxsplit=1)[0]
+            return sorted(re.findall(r"-D[A-Z_]+=\S+|-G \S+", line))
+        run_sh = read(os.path.join(ROOT, "scripts", "run.sh"))
+        self.assertEqual(cmake_flags(text), cmake_flags(run_sh))
         # The build stage's package step, run on the binary built here.
         r = subprocess.run([os.path.join(DEPLOY, "docker", "runtime-packages.sh"),
                             daemon_binary()], capture_output=True, text=True, timeout=60)
