@@ -92,14 +92,23 @@ std::string ResolveSite(const SiteArgs& a, const Job& job,
     if (j.is_discarded()) return a.site_file + " is not JSON";
     found = j.contains("site") ? j["site"] : j;
   } else {
+    // The job's "site" is the site id (a string); the reference point may
+    // be echoed as "site_reference", or inside an echoed "request".
     for (const json* src : {&job.raw, &job.result}) {
       if (!src->is_object()) continue;
-      if (src->contains("request") && (*src)["request"].contains("site")) {
-        found = (*src)["request"]["site"];
+      if (auto it = src->find("site_reference");
+          it != src->end() && it->is_object()) {
+        found = *it;
         break;
       }
-      if (src->contains("site") && (*src)["site"].is_object()) {
-        found = (*src)["site"];
+      if (auto it = src->find("request"); it != src->end() && it->is_object() &&
+                                          it->contains("site") &&
+                                          (*it)["site"].is_object()) {
+        found = (*it)["site"];
+        break;
+      }
+      if (auto it = src->find("site"); it != src->end() && it->is_object()) {
+        found = *it;
         break;
       }
     }

@@ -12,4 +12,5 @@ add_test(NAME deploy.prometheus_scrape
   WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(deploy.manifests deploy.prometheus_scrape PROPERTIES
   TIMEOUT 120
+  LABELS deploy
   ENVIRONMENT "VERTIPLAN_DAEMON=$<TARGET_FILE:vertiplan>")

@@ -133,6 +133,31 @@ TEST_F(CliCommands, ResultGeoJsonWithoutSiteSaysHowToGiveOne) {
   EXPECT_TRUE(fs::exists(dir_ / "y.geojson"));
 }
 
+TEST_F(CliCommands, ResultGeoJsonTakesTheJobsEchoedSiteReference) {
+  srv_.on_get = [](const httplib::Request& req, httplib::Response& res) {
+    res.set_content(json{{"id", req.matches[1].str()},
+                         {"state", "succeeded"},
+                         {"site", "VP-A"},  // the site id, not a reference
+                         {"site_reference",
+                          {{"lat_deg", -33.9},
+                           {"lon_deg", 151.2},
+                           {"elevation_m", 6.0},
+                           {"heading_deg", 160.0}}},
+                         {"result", client::testing::TwoPhaseResult()}}
+                        .dump(),
+                    "application/json");
+  };
+  const fs::path geo = dir_ / "echo.geojson";
+  EXPECT_EQ(RunResult(g_, "p1", "", geo.string(), SiteArgs{}, out_, err_),
+            kExitOk)
+      << err_.str();
+  json fc = json::parse(std::ifstream(geo));
+  EXPECT_DOUBLE_EQ(fc["vertiplan"]["site"]["lat_deg"].get<double>(), -33.9);
+  const json& end = fc["features"][1]["geometry"]["coordinates"].back();
+  EXPECT_NEAR(end[1].get<double>(), -33.9, 1e-9);
+  EXPECT_NEAR(end[2].get<double>(), 6.0, 1e-9);
+}
+
 TEST_F(CliCommands, StatusJsonAndNotFound) {
   g_.json = true;
   EXPECT_EQ(RunStatus(g_, "p9", out_, err_), kExitOk);
