@@ -42,6 +42,12 @@ std::string HeaderRequestId(const httplib::Request& req) {
   return IsValidRequestId(id) ? id : std::string();
 }
 
+// The client's X-Request-ID, else a fresh one: every answer carries an id.
+std::string RequestIdFor(const httplib::Request& req) {
+  std::string id = HeaderRequestId(req);
+  return id.empty() ? api::GenerateUuidV4() : id;
+}
+
 void SendJob(httplib::Response& res, int status, const Job& job,
              bool with_result) {
   SendJson(res, status, job.ToJson(with_result));
@@ -69,7 +75,12 @@ void PostPlan(ServiceContext& ctx, const httplib::Request& req,
     return;
   }
   std::optional<double> wait = ParsePreferWait(req.get_header_value("Prefer"));
-  if (wait && *wait > 0) {
+  // Waits park connection threads; keep two free for health probes and
+  // polling, and answer 202 at once (preference not applied) beyond that.
+  int max_waiting = std::max(1, ctx.config.http_threads - 2);
+  bool may_wait = wait && *wait > 0 && ctx.waiting.fetch_add(1) < max_waiting;
+  if (wait && *wait > 0 && !may_wait) ctx.waiting.fetch_sub(1);
+  if (may_wait) {
     double w = std::min(*wait, ctx.config.max_wait_s);
     // Blocks this connection thread on the job's condition variable only:
     // the solve itself runs on a worker.
@@ -77,13 +88,16 @@ void PostPlan(ServiceContext& ctx, const httplib::Request& req,
         std::chrono::steady_clock::now() +
         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
             std::chrono::duration<double>(w)));
+    ctx.waiting.fetch_sub(1);
     char applied[32];
     std::snprintf(applied, sizeof applied, "wait=%g", w);
     res.set_header("Preference-Applied", applied);
     SendJob(res, done ? 200 : 202, *a.job, done);
     return;
   }
-  bool done = IsTerminal(a.job->CurrentState());
+  // A new job is 202 at once even if a worker already finished it; a known
+  // finished job (idempotent repeat) is answered with its result.
+  bool done = a.duplicate && IsTerminal(a.job->CurrentState());
   SendJob(res, done ? 200 : 202, *a.job, done);
 }
 
@@ -128,7 +142,7 @@ void ListPlans(ServiceContext& ctx, const httplib::Request& req,
                               "state must be one of queued, running, "
                               "succeeded, failed, cancelled, expired (got \"" +
                                   text + "\")",
-                              HeaderRequestId(req), req.path, "/state"));
+                              RequestIdFor(req), req.path, "/state"));
     }
     state = s;
   }
@@ -141,7 +155,7 @@ void ListPlans(ServiceContext& ctx, const httplib::Request& req,
           res, ServiceProblem(api::codes::kOutOfRange,
                               "limit must be an integer in [1, 1000] (got \"" +
                                   text + "\")",
-                              HeaderRequestId(req), req.path, "/limit"));
+                              RequestIdFor(req), req.path, "/limit"));
     }
     limit = static_cast<std::size_t>(v);
   }
@@ -260,7 +274,8 @@ void InstallHttpRoutes(httplib::Server& svr, ServiceContext& ctx) {
           default:
             break;
         }
-        auto p = ServiceProblem(code, detail, HeaderRequestId(req), req.path);
+        auto p = ServiceProblem(code, detail, RequestIdFor(req), req.path);
+        res.set_header("X-Request-ID", p["request_id"].get<std::string>());
         // Keep the transport's status even where the registry's differs.
         p["status"] = res.status;
         res.set_content(p.dump(), kProblemContentType);
@@ -276,8 +291,9 @@ void InstallHttpRoutes(httplib::Server& svr, ServiceContext& ctx) {
     } catch (...) {
     }
     logging::Error("handler exception", {{"path", req.path}, {"error", what}});
-    auto p = ServiceProblem(api::codes::kInternal, what, HeaderRequestId(req),
+    auto p = ServiceProblem(api::codes::kInternal, what, RequestIdFor(req),
                             req.path);
+    res.set_header("X-Request-ID", p["request_id"].get<std::string>());
     res.status = 500;
     res.set_content(p.dump(), kProblemContentType);
   });
