@@ -7,6 +7,8 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
@@ -144,6 +146,96 @@ TEST_F(LiveDaemon, CliExitCodesAndUrlFromEnvironment) {
   EXPECT_EQ(rc3, 3) << out3;
   EXPECT_NE(out3.find("unknown_mission_kind"), std::string::npos) << out3;
   EXPECT_NE(out3.find("/mission/kind"), std::string::npos) << out3;
+}
+
+// The shipped cruise_descent example with a fresh request id, as a file.
+json Scenario1(const std::string& id) {
+  std::ifstream in(VERTIPLAN_SOURCE_DIR
+                   "/proto/json/v1/examples/cruise_descent_scenario1.json");
+  json req = json::parse(in);
+  req["request_id"] = id;
+  return req;
+}
+
+TEST_F(LiveDaemon, ClientSolvesCruiseDescentWithProgress) {
+  Client c = MakeClient();
+  const json req = Scenario1("cpp-live-solve-1");
+  auto sub = c.Submit(req, 5);
+  ASSERT_TRUE(sub.ok()) << sub.error.ToString();
+  std::vector<Job> updates;
+  WaitOptions w;
+  w.timeout_s = 300;
+  auto done =
+      c.Wait(sub.value->job.id, w, [&](const Job& j) { updates.push_back(j); });
+  ASSERT_TRUE(done.ok()) << done.error.ToString();
+  ASSERT_EQ(done.value->state, JobState::kSucceeded) << done.value->raw.dump();
+  const json& r = done.value->result;
+  EXPECT_EQ(r["status"], "ok") << r["message"];
+  EXPECT_EQ(r["certificate"]["passed"], true);
+  ASSERT_FALSE(updates.empty());
+  EXPECT_TRUE(updates.back().done());
+  // The request's arrival time and landing point hold on the samples.
+  const json& phases = r["trajectory"]["phases"];
+  ASSERT_EQ(phases.size(), 2u);
+  EXPECT_NEAR(phases[1]["t"].back().get<double>() -
+                  phases[0]["t"].front().get<double>(),
+              req["mission"]["rta_s"].get<double>(), 1e-6);
+  EXPECT_NEAR(phases[1]["x"].back().get<double>(), 20000.0, 1.0);
+  EXPECT_NEAR(phases[1]["z"].back().get<double>(), 0.0, 1.0);
+}
+
+TEST_F(LiveDaemon, CliSubmitWaitThenExportsCsvAndGeoJson) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() /
+                       ("vertiplan_cli_live_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string id = "cpp-live-cli-1";
+  std::ofstream(dir / "req.json") << Scenario1(id).dump();
+  const std::string cli = VERTIPLAN_BINARY_DIR "/clients/cli/vertiplan-cli";
+  const std::string base = cli + " --url " + Url();
+  auto [rc, out] = Run(base + " submit " + (dir / "req.json").string() +
+                       " --wait --timeout 300");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("certificate passed"), std::string::npos) << out;
+  EXPECT_NE(out.find("duration    1500 s"), std::string::npos) << out;
+  const fs::path csv = dir / "t.csv", geo = dir / "t.geojson";
+  auto [rc2, out2] =
+      Run(base + " result " + id + " --csv " + csv.string() + " --geojson " +
+          geo.string() +
+          " --lat 48.3538 --lon 11.7861 --elevation 453 --heading 260");
+  ASSERT_EQ(rc2, 0) << out2;
+  Client c = MakeClient();
+  auto job = c.Get(id);
+  ASSERT_TRUE(job.ok());
+  const json& phases = job.value->result["trajectory"]["phases"];
+  std::size_t nodes = 0;
+  for (const auto& p : phases) nodes += p["t"].size();
+  std::ifstream in(csv);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("phase,", 0), 0u) << header;
+  for (const char* col : {",t", ",x", ",z", ",Vx", ",Vz"}) {
+    EXPECT_NE((header + ",").find(std::string(col) + ","), std::string::npos)
+        << col << " in " << header;
+  }
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, nodes);
+  const json fc = json::parse(std::ifstream(geo));
+  ASSERT_EQ(fc["features"].size(), 2u);
+  const json& last = fc["features"][1]["geometry"]["coordinates"].back();
+  EXPECT_NEAR(last[0].get<double>(), 11.7861, 1e-6);  // lands on the site
+  EXPECT_NEAR(last[1].get<double>(), 48.3538, 1e-6);
+  EXPECT_NEAR(last[2].get<double>(), 453.0, 1.0);
+  const json& first = fc["features"][0]["geometry"]["coordinates"].front();
+  EXPECT_NEAR(first[2].get<double>(), 953.0, 1.0);  // 500 m above the site
+  EXPECT_GT(first[0].get<double>(), 11.7861);       // heading 260: starts east
+  EXPECT_NEAR(fc["features"][1]["properties"]["t_end_s"].get<double>(), 1500.0,
+              1e-6);
+  auto [rc3, out3] = Run(base + " watch " + id);
+  EXPECT_EQ(rc3, 0) << out3;
+  EXPECT_EQ(out3.rfind("succeeded", 0), 0u) << out3;
+  fs::remove_all(dir);
 }
 
 }  // namespace

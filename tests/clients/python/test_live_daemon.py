@@ -2,6 +2,7 @@
 
 VERTIPLAN_DAEMON names the built `vertiplan` executable (ctest sets it)."""
 
+import json
 import os
 import subprocess
 import sys
@@ -13,7 +14,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "..", "..", "clients", "python"))
 
-from live_daemon import LiveDaemon  # noqa: E402
+from live_daemon import ROOT, LiveDaemon  # noqa: E402
 from vertiplan_client import Client, VertiplanError  # noqa: E402
 
 
@@ -97,6 +98,101 @@ class LiveDaemonTest(unittest.TestCase):
                             "list"], capture_output=True, text=True, env=env,
                            timeout=30)
         self.assertEqual(r.returncode, 0, r.stderr)
+
+
+def scenario1(request_id: str) -> dict:
+    """The shipped cruise_descent example (proto/json/v1/examples)."""
+    path = os.path.join(ROOT, "proto", "json", "v1", "examples",
+                        "cruise_descent_scenario1.json")
+    with open(path) as f:
+        req = json.load(f)
+    req["request_id"] = request_id
+    return req
+
+
+class LiveSolveTest(unittest.TestCase):
+    """A real cruise_descent solve through the daemon."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.daemon = LiveDaemon("--workers", "1")
+        cls.c = Client(cls.daemon.url, timeout=30)
+        assert wait_ready(cls.c)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.daemon.stop()
+
+    def test_submit_wait_result_and_idempotent_repeat(self):
+        rid = "py-live-" + str(uuid.uuid4())
+        req = scenario1(rid)
+        job = self.c.submit(req, wait=5)
+        updates = []
+        job = self.c.wait(job["id"], timeout=300, on_update=updates.append)
+        self.assertEqual(job["id"], rid)
+        self.assertEqual(job["state"], "succeeded", job.get("error"))
+        result = self.c.result(rid)
+        self.assertEqual(result["request_id"], rid)
+        self.assertEqual(result["status"], "ok", result["message"])
+        self.assertTrue(result["certificate"]["passed"])
+        # Independent of the solver: the request's boundary conditions and
+        # arrival time hold on the returned samples.
+        phases = result["trajectory"]["phases"]
+        self.assertEqual([p["name"] for p in phases], ["cruise", "descent"])
+        fin = req["mission"]["final_state"]
+        self.assertAlmostEqual(phases[-1]["t"][-1] - phases[0]["t"][0],
+                               req["mission"]["rta_s"], delta=1e-6)
+        self.assertAlmostEqual(phases[-1]["x"][-1], fin["x_m"], delta=1.0)
+        self.assertAlmostEqual(phases[-1]["z"][-1], fin["z_m"], delta=1.0)
+        self.assertAlmostEqual(phases[0]["z"][0], req["mission"]["initial_state"]["z_m"],
+                               delta=1.0)
+        # The same id and body give the same job, already finished.
+        again = self.c.submit(req)
+        self.assertEqual((again["id"], again["state"]), (rid, "succeeded"))
+        # A changed body under the same id is a conflict.
+        req2 = json.loads(json.dumps(req))
+        req2["mission"]["rta_s"] = 1600
+        with self.assertRaises(VertiplanError) as cm:
+            self.c.submit(req2)
+        self.assertEqual((cm.exception.status, cm.exception.code), (409, "conflict"))
+        self.assertIn(rid, [j["id"] for j in self.c.list(state="succeeded")])
+
+    def test_cancel_while_running(self):
+        # A site of its own: no warm start can shorten this solve.
+        req = scenario1("py-cancel-" + str(uuid.uuid4()))
+        req["site_id"] = "cancel-site-" + req["request_id"][-8:]
+        job = self.c.submit(req)
+        self.assertIn(job["state"], ("queued", "running"))
+        until = time.monotonic() + 30
+        while job["state"] == "queued" and time.monotonic() < until:
+            time.sleep(0.02)
+            job = self.c.status(job["id"])
+        self.assertEqual(job["state"], "running")
+        self.c.cancel(job["id"])
+        job = self.c.wait(job["id"], timeout=60)
+        self.assertEqual(job["state"], "cancelled")
+
+    def test_cli_submit_wait_prints_certified_summary(self):
+        env = dict(os.environ, PYTHONPATH=os.path.join(HERE, "..", "..", "..",
+                                                       "clients", "python"))
+        path = os.path.join(ROOT, "proto", "json", "v1", "examples",
+                            "cruise_descent_scenario1.json")
+        with open(path) as f:
+            req = json.load(f)
+        req["request_id"] = "py-cli-" + str(uuid.uuid4())
+        r = subprocess.run([sys.executable, "-m", "vertiplan_client", "--url",
+                            self.daemon.url, "submit", "-", "--wait",
+                            "--timeout", "300"], input=json.dumps(req),
+                           capture_output=True, text=True, env=env, timeout=320)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("state       succeeded", r.stdout)
+        self.assertIn("certificate passed", r.stdout)
+        self.assertIn("duration    1500 s", r.stdout)
+        r = subprocess.run([sys.executable, "-m", "vertiplan_client", "--url",
+                            self.daemon.url, "--json", "result", req["request_id"]],
+                           capture_output=True, text=True, env=env, timeout=30)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(json.loads(r.stdout)["status"], "ok")
 
 
 if __name__ == "__main__":
