@@ -142,6 +142,18 @@ class PrometheusScrape(unittest.TestCase):
                         and 'outcome="invalid"' in l and 'transport="http"' in l]
                 self.assertEqual(len(line), 1, line)
                 self.assertEqual(float(line[0].rsplit(" ", 1)[1]), 5.0)
+                # A real solve shows up as a succeeded request and one
+                # observation of the solve-time histogram.
+                with open(os.path.join(ROOT, "proto", "json", "v1", "examples",
+                                       "cruise_descent_scenario1.json")) as f:
+                    req = json.load(f)
+                req["request_id"] = "prom-" + str(uuid.uuid4())
+                job = c.wait(c.submit(req, wait=5)["id"], timeout=120)
+                self.assertEqual(job["state"], "succeeded")
+                prom.wait_for_value('vertiplan_requests_total{job="vertiplan",'
+                                    'transport="http",outcome="succeeded"}', 1.0)
+                prom.wait_for_value('vertiplan_solve_duration_seconds_count{'
+                                    'job="vertiplan",mission="cruise_descent"}', 1.0)
                 rejected = prom.query('sum(vertiplan_rejected_total{job="vertiplan"})')
                 self.assertEqual(len(rejected), 1)
                 self.assertGreaterEqual(float(rejected[0]["value"][1]), 3.0)
