@@ -1,0 +1,2 @@
+vertiplan_add_gtest(NAME rcam_model_test SOURCES rcam_model_test.cc
+  LIBS vertiplan_solver)
