@@ -1,0 +1,100 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <string>
+
+#include "solver/ocp/dynamics_model.h"
+
+namespace vertiplan::transcription {
+
+// Inequalities h(x) <= 0 to hold on the whole interval, not only at nodes.
+// Their violation enters the discretisation as the integral of
+// max(h(x), 0)^2 (eqs. 39-40 of the landing paper), integrated beside the
+// dynamics so that it has the same variational (sensitivity) linearisation.
+class ContinuousConstraint {
+ public:
+  virtual ~ContinuousConstraint() = default;
+  virtual int size() const = 0;
+  // h (size()) and its Jacobian H (size() x nx), both pre-sized.
+  virtual void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                        Eigen::Ref<Eigen::VectorXd> h,
+                        Eigen::Ref<Eigen::MatrixXd> H) const = 0;
+};
+
+// lower_i <= x[index_i] <= upper_i as 2 rows per entry: lower - x, x - upper.
+class StateBoxConstraint final : public ContinuousConstraint {
+ public:
+  StateBoxConstraint(std::vector<int> index, Eigen::VectorXd lower,
+                     Eigen::VectorXd upper);
+  int size() const override { return 2 * static_cast<int>(index_.size()); }
+  void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                Eigen::Ref<Eigen::VectorXd> h,
+                Eigen::Ref<Eigen::MatrixXd> H) const override;
+
+ private:
+  std::vector<int> index_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+// One subinterval's first-order-hold discretisation about a reference
+// (xbar_k, ubar_k, ubar_k+1, sbar_k), eq. (31):
+//   x_k+1 ~ A x_k + Bm u_k + Bp u_k+1 + z s_k + w,
+// and of the continuous-time constraint integrals, eq. (41):
+//   y ~ Ac x_k + Bcm u_k + Bcp u_k+1 + zc s_k + wc.
+struct FohInterval {
+  Eigen::MatrixXd A, Bm, Bp;
+  Eigen::VectorXd z, w;
+  Eigen::VectorXd x_end;  // the reference propagated to tau = 1
+  Eigen::MatrixXd Ac, Bcm, Bcp;
+  Eigen::VectorXd zc, wc;
+  Eigen::VectorXd y_end;  // integral of max(h, 0)^2 along the reference
+};
+
+// Exact (up to the integrator) FOH discretisation of xdot = f(x, u, p) on a
+// subinterval of length s in normalised time tau in [0, 1] (time-interval
+// dilation, eqs. 28-29): u(tau) = (1 - tau) u_k + tau u_k+1,
+// dx/dtau = s f. The variational equations
+//   dPhi/dtau = s A Phi,  dBm/dtau = s (A Bm + B (1 - tau)),
+//   dBp/dtau = s (A Bp + B tau),  dz/dtau = s A z + f
+// are integrated together with the state by classical Runge-Kutta with a
+// fixed number of substeps. Workspaces are sized at construction; Discretize
+// and Propagate do not allocate. One object per thread.
+class FohDiscretizer {
+ public:
+  FohDiscretizer(const ocp::DynamicsModel& model, Eigen::VectorXd parameters,
+                 int substeps,
+                 const ContinuousConstraint* continuous = nullptr);
+
+  int nx() const { return nx_; }
+  int nu() const { return nu_; }
+  int nh() const { return nh_; }
+  int substeps() const { return substeps_; }
+
+  // Sizes *out on first use; later calls reuse its storage.
+  void Discretize(const Eigen::VectorXd& xk, const Eigen::VectorXd& uk,
+                  const Eigen::VectorXd& uk1, double s, FohInterval* out);
+  // The nonlinear flow only: x(1) and (if nh > 0 and y != nullptr) the
+  // constraint-violation integrals.
+  void Propagate(const Eigen::VectorXd& xk, const Eigen::VectorXd& uk,
+                 const Eigen::VectorXd& uk1, double s, Eigen::VectorXd* x_end,
+                 Eigen::VectorXd* y_end = nullptr);
+
+ private:
+  void Rhs(double tau, double s, const Eigen::MatrixXd& Z,
+           const Eigen::MatrixXd& Y, bool variational, Eigen::MatrixXd& dZ,
+           Eigen::MatrixXd& dY);
+
+  const ocp::DynamicsModel* model_;
+  Eigen::VectorXd params_;
+  int substeps_;
+  const ContinuousConstraint* ct_;
+  int nx_, nu_, nh_, cols_;
+  const Eigen::VectorXd* uk_ = nullptr;
+  const Eigen::VectorXd* uk1_ = nullptr;
+  // Z = [x | Phi | Bm | Bp | z], Y = [y | Yx | Ym | Yp | Yz].
+  Eigen::MatrixXd Z_, Zs_, K_, Kacc_, Y_, Ys_, KY_, KYacc_;
+  Eigen::VectorXd u_, f_, h_, q_;
+  Eigen::MatrixXd Am_, Bm_, H_, G_;
+};
+
+}  // namespace vertiplan::transcription
