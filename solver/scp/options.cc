@@ -51,8 +51,11 @@ std::string Options::Validate(int num_phases) const {
     return bad("min_radius_factor", min_radius_factor,
                "in (0, max_radius_factor]");
   }
+  if (!(proximal_weight >= 0)) {
+    return bad("proximal_weight", proximal_weight, ">= 0");
+  }
   if (!(cost_scale >= 0)) return bad("cost_scale", cost_scale, ">= 0");
-  return "";  // conic settings are validated by conic::Solver::Setup
+  return conic.Validate();
 }
 
 }  // namespace vertiplan::scp
