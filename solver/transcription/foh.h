@@ -69,6 +69,7 @@ class FohDiscretizer {
   int nu() const { return nu_; }
   int nh() const { return nh_; }
   int substeps() const { return substeps_; }
+  void set_substeps(int n) { substeps_ = n < 1 ? 1 : n; }
 
   // Sizes *out on first use; later calls reuse its storage.
   void Discretize(const Eigen::VectorXd& xk, const Eigen::VectorXd& uk,

@@ -1,0 +1,96 @@
+#pragma once
+
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/missions/runway_landing_constraints.h"
+#include "solver/models/rcam.h"
+#include "solver/ocp/multi_phase_problem.h"
+#include "solver/scp/ptr.h"
+#include "solver/transcription/mesh.h"
+
+namespace vertiplan::missions {
+
+// How runway alignment is imposed: kTwoPhase: base leg + final approach with
+// the cone (17) and h <= h_c on every final-approach node (33), the switch
+// time free through the phases' dilations; kStateTriggered: one phase with
+// the linearised STC (20)/(36); kNone: no alignment.
+enum class AlignmentMode { kTwoPhase, kStateTriggered, kNone };
+std::string_view ToString(AlignmentMode mode);
+
+struct Obstacle {
+  enum class Kind { kEllipsoid, kCylinder };
+  Kind kind = Kind::kCylinder;
+  Eigen::Vector3d center_m = Eigen::Vector3d::Zero();   // NED
+  double radius_m = 1000.0;                             // cylinder
+  Eigen::Matrix3d shape = Eigen::Matrix3d::Identity();  // ellipsoid H (1/m)
+  Eigen::Matrix3d H() const;
+};
+
+// Limits, weights and tolerances: Table 2 of the landing paper (SI, rad).
+struct RunwayLandingLimits {
+  Eigen::Vector3d v_min{80.0, -4.0, -10.0}, v_max{120.0, 4.0, 10.0};
+  double roll_max_rad = 15.0 * M_PI / 180.0;
+  double pitch_max_rad = 15.0 * M_PI / 180.0;
+  double rate_max_radps = 10.0 * M_PI / 180.0;
+  double alpha_min_rad = -11.5 * M_PI / 180.0,
+         alpha_max_rad = 14.5 * M_PI / 180.0;
+  double throttle_min = 0.0, throttle_max = 10.0 * M_PI / 180.0;  // delta_T
+  Eigen::Vector4d u_min{-25.0 * M_PI / 180.0, -25.0 * M_PI / 180.0,
+                        -30.0 * M_PI / 180.0, 0.0};
+  Eigen::Vector4d u_max{25.0 * M_PI / 180.0, 10.0 * M_PI / 180.0,
+                        30.0 * M_PI / 180.0, 10.0 * M_PI / 180.0};
+  double throttle_rate_max = 0.53 * M_PI / 180.0;  // per second
+  Eigen::Vector3d v_final{85.0, 3.0, 3.0};
+};
+
+// PtrOptions defaults with max_substep_s = 1 (RK4 stays accurate: the
+// fastest RCAM modes are about 2.5 rad/s).
+scp::PtrOptions DefaultPtrOptions();
+
+struct RunwayLandingSpec {
+  // Initial condition (14): NED position, body airspeed, Euler angles, rates.
+  Eigen::Vector3d position_m{-50000.0, -30000.0, -5000.0};
+  Eigen::Vector3d velocity_mps{100.0, 0.0, 0.0};
+  Eigen::Vector3d euler_rad = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rates_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wind_ned_mps = Eigen::Vector3d::Zero();
+  AlignmentMode alignment = AlignmentMode::kTwoPhase;
+  AlignmentCone cone;
+  bool continuous_time = false;  // roll and pitch limits between nodes
+  // Two-phase only. false: (33) as published, the switch node anywhere at
+  // or below h_c (minimum time then tends to shrink the final approach);
+  // true (default): the final approach starts at h_c exactly, which
+  // reproduces the paper's Table 3 costs for A and B to 0.4 %.
+  bool enter_final_at_trigger_altitude = true;
+  std::vector<Obstacle> obstacles;
+  RunwayLandingLimits limits;
+  // Objective weights (25) and the SCP settings.
+  double w_time = 0.02, w_thrust = 10.0, w_rate = 1.0, w_omega = 10.0;
+  int base_segments = 20;   // two-phase: base leg; else the first part
+  int final_segments = 10;  // two-phase: final approach
+  // w_vc, w_tr, gamma, tolerances, I_max; RK4 substeps of at most 1 s.
+  scp::PtrOptions ptr = DefaultPtrOptions();
+  models::RcamParameters model;
+
+  std::string Validate() const;
+};
+
+// Paper scenarios: "A", "B", "C" (53), "ct" (54), "wind+" / "wind-" (55),
+// "obstacles" (A with two cylinders). Unknown names give an empty name.
+bool PaperScenario(const std::string& name, RunwayLandingSpec* spec);
+
+struct RunwayLandingProblem {
+  ocp::MultiPhaseProblem problem;
+  transcription::Mesh mesh;
+  Eigen::VectorXd z0;  // straight-line guess (51)-(52)
+  scp::PtrOptions options;
+  std::shared_ptr<const models::Rcam> model;
+};
+
+// Builds the problem; spec must be valid.
+RunwayLandingProblem BuildRunwayLanding(const RunwayLandingSpec& spec);
+
+}  // namespace vertiplan::missions
