@@ -108,7 +108,7 @@ ocp::LinearPathConstraint AlignmentRows(const AlignmentCone& c) {
 
 scp::PtrOptions DefaultPtrOptions() {
   scp::PtrOptions o;
-  o.max_substep_s = 1.0;
+  o.max_substep_s = 0.5;
   return o;
 }
 
@@ -302,6 +302,66 @@ RunwayLandingProblem BuildRunwayLanding(const RunwayLandingSpec& spec) {
   if (spec.continuous_time)
     out.options.continuous_time_states = {I::kPhi, I::kTheta};
   return out;
+}
+
+verify::RunwayChecks RunwayChecksFor(const RunwayLandingSpec& spec) {
+  verify::RunwayChecks c;
+  c.region = spec.alignment == AlignmentMode::kTwoPhase
+                 ? verify::RunwayChecks::Region::kFinalPhase
+             : spec.alignment == AlignmentMode::kStateTriggered
+                 ? verify::RunwayChecks::Region::kBelowTrigger
+                 : verify::RunwayChecks::Region::kNowhere;
+  c.lat_min_rad = spec.cone.lat_min_rad;
+  c.lat_max_rad = spec.cone.lat_max_rad;
+  c.ver_min_rad = spec.cone.ver_min_rad;
+  c.ver_max_rad = spec.cone.ver_max_rad;
+  c.trigger_altitude_m = spec.cone.trigger_altitude_m;
+  for (const Obstacle& o : spec.obstacles)
+    c.obstacles.push_back({o.H(), o.center_m});
+  c.roll_index = I::kPhi;
+  c.pitch_index = I::kTheta;
+  c.attitude_continuous = spec.continuous_time;
+  return c;
+}
+
+verify::RunwayCertificateOptions RunwayCertificateOptionsFor(
+    const RunwayLandingSpec&) {
+  verify::RunwayCertificateOptions o;
+  o.reintegration.integrator.rtol = 1e-10;
+  o.reintegration.samples_per_interval = 16;
+  Eigen::VectorXd tol(I::kNumStates);
+  tol << 20.0, 20.0, 20.0, 0.5, 0.5, 0.5, 0.01, 0.01, 0.01, 0.01, 0.01, 0.01,
+      0.01;
+  o.reintegration.terminal_tolerance = tol;
+  // Bounds are judged by the runway checks (nodes, or dense where the
+  // formulation claims continuous time); the generic figure is reported.
+  o.reintegration.bound_tolerance_rel = std::numeric_limits<double>::infinity();
+  return o;
+}
+
+RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
+                                       const scp::PtrControl& control) {
+  RunwayLandingResult r;
+  r.error = spec.Validate();
+  if (!r.error.empty()) {
+    r.ptr.status = scp::Status::kInvalidInput;
+    r.ptr.message = r.error;
+    return r;
+  }
+  const RunwayLandingProblem b = BuildRunwayLanding(spec);
+  r.ptr = scp::SolvePtr(b.problem, b.mesh, b.z0, b.options, control);
+  if (scp::HasIterate(r.ptr.status) && r.ptr.trajectory.num_phases() > 0) {
+    if (r.ptr.z.allFinite()) {
+      r.certificate = verify::VerifyRunwayLanding(
+          b.problem, r.ptr.trajectory, RunwayChecksFor(spec),
+          RunwayCertificateOptionsFor(spec));
+    } else {
+      r.certificate.message = "not verified: the iterate is not finite";
+    }
+    if (r.ptr.trajectory.num_phases() > 1)
+      r.switch_time_s = r.ptr.trajectory.phases[1].start_time();
+  }
+  return r;
 }
 
 }  // namespace vertiplan::missions

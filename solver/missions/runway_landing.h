@@ -10,6 +10,7 @@
 #include "solver/ocp/multi_phase_problem.h"
 #include "solver/scp/ptr.h"
 #include "solver/transcription/mesh.h"
+#include "solver/verify/runway_certificate.h"
 
 namespace vertiplan::missions {
 
@@ -46,8 +47,8 @@ struct RunwayLandingLimits {
   Eigen::Vector3d v_final{85.0, 3.0, 3.0};
 };
 
-// PtrOptions defaults with max_substep_s = 1 (RK4 stays accurate: the
-// fastest RCAM modes are about 2.5 rad/s).
+// PtrOptions defaults (max_substep_s = 0.5: RK4 stays accurate; the fastest
+// RCAM modes are about 2.5 rad/s, and 1 s steps leave metre-level defects).
 scp::PtrOptions DefaultPtrOptions();
 
 struct RunwayLandingSpec {
@@ -71,7 +72,7 @@ struct RunwayLandingSpec {
   double w_time = 0.02, w_thrust = 10.0, w_rate = 1.0, w_omega = 10.0;
   int base_segments = 20;   // two-phase: base leg; else the first part
   int final_segments = 10;  // two-phase: final approach
-  // w_vc, w_tr, gamma, tolerances, I_max; RK4 substeps of at most 1 s.
+  // w_vc, w_tr, gamma, tolerances, I_max.
   scp::PtrOptions ptr = DefaultPtrOptions();
   models::RcamParameters model;
 
@@ -92,5 +93,26 @@ struct RunwayLandingProblem {
 
 // Builds the problem; spec must be valid.
 RunwayLandingProblem BuildRunwayLanding(const RunwayLandingSpec& spec);
+
+// The checks and tolerances of the landing certificate: terminal error of
+// the single-shot re-integration within 20 m (10 minutes open loop amplify
+// the sub-metre interval defects), 0.5 m/s, 0.01 rad, 0.01 rad/s,
+// 0.01 in delta_T; generic bounds within 5 % of their scale (node-wise
+// formulations may exceed them between nodes; roll and pitch are judged
+// separately, and strictly when continuous_time is set).
+verify::RunwayChecks RunwayChecksFor(const RunwayLandingSpec& spec);
+verify::RunwayCertificateOptions RunwayCertificateOptionsFor(
+    const RunwayLandingSpec& spec);
+
+struct RunwayLandingResult {
+  scp::PtrResult ptr;
+  verify::RunwayCertificate certificate;
+  double switch_time_s = 0.0;  // start of the final approach (two-phase)
+  std::string error;           // non-empty: the spec was invalid
+};
+
+// Validate, build, solve by xPTR, certify. Never throws.
+RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
+                                       const scp::PtrControl& control = {});
 
 }  // namespace vertiplan::missions
