@@ -2,3 +2,5 @@ vertiplan_add_gtest(NAME rcam_model_test SOURCES rcam_model_test.cc
   LIBS vertiplan_solver)
 vertiplan_add_gtest(NAME rcam_foh_test SOURCES foh_test.cc
   LIBS vertiplan_solver)
+vertiplan_add_gtest(NAME rcam_ptr_landing_test SOURCES ptr_landing_test.cc
+  LIBS vertiplan_solver TIMEOUT 300)

@@ -1,0 +1,180 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/missions/runway_landing.h"
+#include "solver/scp/ptr.h"
+
+namespace vertiplan::missions {
+namespace {
+
+using I = models::RcamIndex;
+
+RunwayLandingSpec Scenario(const std::string& name) {
+  RunwayLandingSpec s;
+  EXPECT_TRUE(PaperScenario(name, &s)) << name;
+  return s;
+}
+
+// Regression of scenario A (two-phase alignment, Table 2 settings, gamma 1):
+// cost and iteration count as measured when this test was written, and the
+// paper's Table 3 cost (11.9257) to 1 %.
+TEST(RunwayLanding, ScenarioARegression) {
+  const RunwayLandingSpec spec = Scenario("A");
+  const RunwayLandingResult r = SolveRunwayLanding(spec);
+  ASSERT_EQ(r.ptr.status, scp::Status::kConverged) << r.ptr.message;
+  EXPECT_GE(r.ptr.iterations, 14);
+  EXPECT_LE(r.ptr.iterations, 18);
+  EXPECT_NEAR(r.ptr.objective, 11.9099, 2e-3);
+  EXPECT_NEAR(r.ptr.objective, 11.9257, 0.01 * 11.9257);
+  EXPECT_LT(r.ptr.virtual_control, spec.ptr.tolerance_virtual_control);
+  EXPECT_LT(r.ptr.trust_region, spec.ptr.tolerance_trust_region);
+  EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
+  EXPECT_LT(r.certificate.max_interval_defect_position_m, 0.5);
+  // Final approach: starts at h_c, ends at the threshold, inside the cone at
+  // every node.
+  ASSERT_EQ(r.ptr.trajectory.num_phases(), 2);
+  const ocp::PhaseTrajectory& fin = r.ptr.trajectory.phases[1];
+  EXPECT_NEAR(-fin.x(I::kPd, 0), 500.0, 1e-3);
+  EXPECT_LT(fin.x.col(fin.num_nodes() - 1).head<3>().norm(), 1e-3);
+  for (int k = 0; k < fin.num_nodes(); ++k) {
+    const double pn = fin.x(I::kPn, k), pe = fin.x(I::kPe, k),
+                 h = -fin.x(I::kPd, k);
+    EXPECT_LE(std::abs(pe), -pn * std::tan(2.0 * M_PI / 180) + 1e-3) << k;
+    EXPECT_LE(h, -pn * std::tan(5.0 * M_PI / 180) + 1e-3) << k;
+    EXPECT_GE(h, -pn * std::tan(3.0 * M_PI / 180) - 1e-3) << k;
+  }
+  EXPECT_NEAR(r.switch_time_s, fin.t[0], 1e-12);
+  EXPECT_GT(fin.duration(), 20.0);
+  // The objective recomputed independently from the trajectory (46)-(48).
+  double J = 0.02 * (r.ptr.trajectory.phases[0].duration() + fin.duration());
+  for (int p = 0; p < 2; ++p) {
+    const auto& pt = r.ptr.trajectory.phases[p];
+    for (int k = p == 0 ? 0 : 1; k < pt.num_nodes(); ++k) {
+      J += 10.0 * pt.u(I::kThrottleCmd, k) * pt.u(I::kThrottleCmd, k);
+      J += 10.0 * pt.x.col(k).segment(I::kP, 3).squaredNorm();
+    }
+    for (int k = 0; k + 1 < pt.num_nodes(); ++k) {
+      J += (pt.u.col(k + 1).head(3) - pt.u.col(k).head(3)).squaredNorm();
+    }
+  }
+  EXPECT_NEAR(J, r.ptr.objective, 1e-9);
+}
+
+class SmallLanding : public ::testing::Test {
+ protected:
+  RunwayLandingSpec Small() {
+    RunwayLandingSpec s = Scenario("B");
+    s.base_segments = 10;
+    s.final_segments = 5;
+    return s;
+  }
+};
+
+TEST_F(SmallLanding, VirtualControlAndTrustRegionDriveTermination) {
+  const RunwayLandingSpec spec = Small();
+  const RunwayLandingResult r = SolveRunwayLanding(spec);
+  ASSERT_EQ(r.ptr.status, scp::Status::kConverged) << r.ptr.message;
+  ASSERT_GE(r.ptr.history.size(), 3u);
+  // The straight-line guess is not dynamically feasible: the first
+  // subproblem needs virtual control, and the reference's flow defect shrinks.
+  EXPECT_GT(r.ptr.history.front().virtual_control, 1e-4);
+  EXPECT_GT(r.ptr.history.front().reference_defect, 1e-2);
+  const scp::PtrIteration& last = r.ptr.history.back();
+  EXPECT_LT(last.virtual_control, spec.ptr.tolerance_virtual_control);
+  EXPECT_LT(last.trust_region, spec.ptr.tolerance_trust_region);
+  EXPECT_LT(r.ptr.max_defect, 1e-3);
+  for (size_t i = 0; i + 1 < r.ptr.history.size(); ++i) {
+    const auto& h = r.ptr.history[i];
+    EXPECT_FALSE(h.virtual_control < spec.ptr.tolerance_virtual_control &&
+                 h.trust_region < spec.ptr.tolerance_trust_region)
+        << "should have stopped at iteration " << h.iteration;
+    EXPECT_NEAR(h.total, h.objective + 1e2 * h.virtual_control + h.trust_region,
+                1e-9);
+  }
+}
+
+TEST_F(SmallLanding, IterationLimitAndInvalidOptions) {
+  RunwayLandingSpec spec = Small();
+  spec.ptr.max_iterations = 3;
+  const RunwayLandingResult r = SolveRunwayLanding(spec);
+  EXPECT_EQ(r.ptr.status, scp::Status::kMaxIterations);
+  EXPECT_EQ(r.ptr.history.size(), 3u);
+  spec.ptr.extrapolation = 0.5;
+  const RunwayLandingResult bad = SolveRunwayLanding(spec);
+  EXPECT_EQ(bad.ptr.status, scp::Status::kInvalidInput);
+  EXPECT_NE(bad.ptr.message.find("extrapolation"), std::string::npos);
+}
+
+// (50): after one iteration from the same reference, the gamma step is
+// gamma times the plain one.
+TEST_F(SmallLanding, ExtrapolationStepIsGammaTimesTheSubproblemStep) {
+  RunwayLandingSpec spec = Small();
+  spec.ptr.max_iterations = 1;
+  const RunwayLandingProblem b = BuildRunwayLanding(spec);
+  scp::PtrOptions o1 = b.options, o2 = b.options;
+  o2.extrapolation = 1.5;
+  const scp::PtrResult r1 = scp::SolvePtr(b.problem, b.mesh, b.z0, o1);
+  const scp::PtrResult r2 = scp::SolvePtr(b.problem, b.mesh, b.z0, o2);
+  ASSERT_EQ(r1.history.size(), 1u);
+  ASSERT_EQ(r2.history.size(), 1u);
+  const Eigen::VectorXd d1 = r1.z - b.z0, d2 = r2.z - b.z0;
+  EXPECT_GT(d1.norm(), 0.0);
+  EXPECT_LT((d2 - 1.5 * d1).cwiseAbs().maxCoeff(),
+            1e-9 * (1.0 + d1.cwiseAbs().maxCoeff()));
+}
+
+TEST_F(SmallLanding, ExtrapolatedRunConverges) {
+  RunwayLandingSpec spec = Small();
+  spec.ptr.extrapolation = 1.2;
+  const RunwayLandingResult r = SolveRunwayLanding(spec);
+  ASSERT_EQ(r.ptr.status, scp::Status::kConverged) << r.ptr.message;
+  EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
+}
+
+// Without alignment the landing is cheaper (fewer constraints); the
+// state-triggered form also aligns the nodes below h_c.
+TEST(RunwayLanding, AlignmentFormulationsOnScenarioB) {
+  RunwayLandingSpec none = Scenario("B"), stc = Scenario("B"),
+                    two = Scenario("B");
+  none.alignment = AlignmentMode::kNone;
+  stc.alignment = AlignmentMode::kStateTriggered;
+  const RunwayLandingResult rn = SolveRunwayLanding(none);
+  const RunwayLandingResult rs = SolveRunwayLanding(stc);
+  const RunwayLandingResult rt = SolveRunwayLanding(two);
+  ASSERT_EQ(rn.ptr.status, scp::Status::kConverged) << rn.ptr.message;
+  ASSERT_EQ(rs.ptr.status, scp::Status::kConverged) << rs.ptr.message;
+  ASSERT_EQ(rt.ptr.status, scp::Status::kConverged) << rt.ptr.message;
+  EXPECT_LT(rn.ptr.objective, rt.ptr.objective);
+  EXPECT_LT(rn.ptr.objective, rs.ptr.objective);
+  const ocp::PhaseTrajectory& pt = rs.ptr.trajectory.phases[0];
+  for (int k = 0; k < pt.num_nodes(); ++k) {
+    const double h = -pt.x(I::kPd, k), pn = pt.x(I::kPn, k);
+    if (h < 499.0) {
+      EXPECT_LE(std::abs(pt.x(I::kPe, k)),
+                -pn * std::tan(2.0 * M_PI / 180) + 1e-2)
+          << k;
+    }
+  }
+  EXPECT_TRUE(rt.certificate.passed) << rt.certificate.message;
+  EXPECT_TRUE(rs.certificate.passed) << rs.certificate.message;
+}
+
+// Section IV.B: node-wise roll limits let the roll exceed 15 deg between
+// nodes from the initial condition (54); the integral constraints (40)-(43)
+// keep it far closer to the limit.
+TEST(RunwayLanding, ContinuousTimeConstraintReducesInterSampleRoll) {
+  RunwayLandingSpec with = Scenario("ct"), without = Scenario("ct");
+  without.continuous_time = false;
+  const RunwayLandingResult rw = SolveRunwayLanding(with);
+  const RunwayLandingResult ro = SolveRunwayLanding(without);
+  ASSERT_EQ(rw.ptr.status, scp::Status::kConverged) << rw.ptr.message;
+  ASSERT_EQ(ro.ptr.status, scp::Status::kConverged) << ro.ptr.message;
+  EXPECT_LT(rw.certificate.max_roll_excess_nodes_rad, 1e-6);
+  EXPECT_LT(ro.certificate.max_roll_excess_nodes_rad, 1e-6);
+  EXPECT_GT(ro.certificate.max_roll_excess_rad,
+            5.0 * rw.certificate.max_roll_excess_rad);
+}
+
+}  // namespace
+}  // namespace vertiplan::missions
