@@ -1,6 +1,7 @@
 #include "api/mission_registry.h"
 
 #include "api/missions/cruise_descent.h"
+#include "api/missions/runway_landing.h"
 
 namespace vertiplan::api {
 namespace {
@@ -10,6 +11,7 @@ const std::vector<std::unique_ptr<MissionHandler>>& Handlers() {
   static const auto* handlers = [] {
     auto* v = new std::vector<std::unique_ptr<MissionHandler>>();
     v->push_back(std::make_unique<CruiseDescentHandler>());
+    v->push_back(std::make_unique<RunwayLandingHandler>());
     return v;
   }();
   return *handlers;

@@ -336,6 +336,9 @@ verify::RunwayCertificateOptions RunwayCertificateOptionsFor(
   // Bounds are judged by the runway checks (nodes, or dense where the
   // formulation claims continuous time); the generic figure is reported.
   o.reintegration.bound_tolerance_rel = std::numeric_limits<double>::infinity();
+  // The integral form (40) penalises the squared excess, so at J_vc < eps_vc
+  // an excess of order sqrt(eps_vc / dt) remains between nodes: 0.01 rad.
+  o.attitude_tolerance_rad = 0.01;
   return o;
 }
 

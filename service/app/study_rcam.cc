@@ -1,0 +1,90 @@
+#include "service/app/study_rcam.h"
+
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "solver/missions/runway_landing_study.h"
+
+namespace vertiplan::app {
+
+int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
+                      const std::vector<double>& gammas, int threads) {
+  if (threads <= 0)
+    threads =
+        static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto cases = missions::MonteCarloCases(samples_per_origin, seed);
+  const auto rows = missions::RunMonteCarlo(cases, gammas, threads);
+  std::printf(
+      "RCAM landing Monte Carlo: %d cases (%d around each of A, B, C), seed "
+      "%llu, %d threads\n",
+      static_cast<int>(cases.size()), samples_per_origin, seed, threads);
+  std::printf("%-28s", "gamma");
+  for (const auto& r : rows) std::printf("%16.1f", r.gamma);
+  std::printf("\n");
+  auto line = [&](const char* name, auto get) {
+    std::printf("%-28s", name);
+    for (const auto& r : rows) std::printf("%16s", get(r).c_str());
+    std::printf("\n");
+  };
+  auto pct = [](int k, int n) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%d (%.2f%%)", k, n ? 100.0 * k / n : 0.0);
+    return std::string(b);
+  };
+  auto num = [](double v, const char* f) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return std::string(b);
+  };
+  line("Success",
+       [&](const missions::StudyRow& r) { return pct(r.success, r.cases); });
+  line("Fail by divergence", [&](const missions::StudyRow& r) {
+    return pct(r.fail_divergence, r.cases);
+  });
+  line("Fail by max iteration", [&](const missions::StudyRow& r) {
+    return pct(r.fail_max_iterations, r.cases);
+  });
+  line("Mean cost",
+       [&](const missions::StudyRow& r) { return num(r.mean_cost, "%.4f"); });
+  line("Mean iteration count", [&](const missions::StudyRow& r) {
+    return num(r.mean_iterations, "%.2f");
+  });
+  line("Mean computation time (s)",
+       [&](const missions::StudyRow& r) { return num(r.mean_time_s, "%.3f"); });
+  line("Failures resolved (1e3,10)", [&](const missions::StudyRow& r) {
+    return std::to_string(r.resolved_on_retry) + "/" +
+           std::to_string(r.fail_divergence + r.fail_max_iterations);
+  });
+  line("Successes certified", [&](const missions::StudyRow& r) {
+    return pct(r.certified, r.success);
+  });
+  return 0;
+}
+
+std::function<int()> AddRcamMonteCarloOptions(CLI::App* study) {
+  struct Opts {
+    bool enabled = false;
+    int samples = 100;
+    unsigned long long seed = 1;
+    std::vector<double> gammas{1.0, 1.2, 1.4, 1.6};
+    int threads = 0;
+  };
+  auto o = std::make_shared<Opts>();
+  study->add_flag(
+      "--rcam-monte-carlo", o->enabled,
+      "RCAM landing Monte Carlo (Algorithm 2, Table 4 of the landing paper)");
+  study->add_option("--samples", o->samples, "samples around each of A, B, C")
+      ->default_val(100);
+  study->add_option("--seed", o->seed, "random seed")->default_val(1);
+  study->add_option("--gammas", o->gammas, "extrapolation factors");
+  study->add_option("--threads", o->threads, "worker threads (0: all cores)")
+      ->default_val(0);
+  return [o]() -> int {
+    if (!o->enabled) return -1;
+    return RunRcamMonteCarlo(o->samples, o->seed, o->gammas, o->threads);
+  };
+}
+
+}  // namespace vertiplan::app
