@@ -1,0 +1,2 @@
+vertiplan_add_gtest(NAME tiltwing_model_test SOURCES tiltwing_model_test.cc
+  LIBS vertiplan_solver)
