@@ -230,8 +230,20 @@ Act IndiController::Step(const Eigen::VectorXd& x,
              opt_.k_integral_ratio * opt_.k_velocity[i] * v_int_[i];
   }
   const Eigen::Vector3d f_c = a_c - Eigen::Vector3d(0, 0, g);
-  const double phi_cmd = std::clamp(std::atan2(f_c.y(), -f_c.z()),
-                                    -opt_.roll_limit_rad, opt_.roll_limit_rad);
+  // Bank: in thrust-borne flight it makes the lateral specific force; in
+  // wing-borne flight it turns the velocity, so it follows the commanded
+  // turn rate (coordinated turn, V psi_dot = g tan(phi)) instead. Blended
+  // with airspeed: a lateral-velocity loop in the heading frame would feed
+  // back positively through the turn in wing-borne flight.
+  const double coord =
+      std::clamp((airspeed - opt_.coordination_start_mps) /
+                     (opt_.coordination_full_mps - opt_.coordination_start_mps),
+                 0.0, 1.0);
+  const double phi_hover = std::atan2(f_c.y(), -f_c.z());
+  const double phi_wing = std::atan(airspeed * cmd.yaw_rate / g);
+  const double phi_cmd =
+      std::clamp((1.0 - coord) * phi_hover + coord * phi_wing,
+                 -opt_.roll_limit_rad, opt_.roll_limit_rad);
   const Eigen::Vector3d f_b = mnb.transpose() * Yaw(psi) * f_c;
 
   // Attitude reference models (second order, rate limited) and heading.
@@ -313,6 +325,19 @@ Act IndiController::Step(const Eigen::VectorXd& x,
     tau_act[i] = opt_.tau_flap_s;
     winv[i] = 0.35 * 0.35;
   }
+  // Rotor floor: keep every group's thrust above the T_min path constraint
+  // (plus a margin) at the current axial inflow, out of windmilling.
+  {
+    const auto& p = model_.parameters();
+    const double d = p.prop_diameter_m, rho = p.air_density_kgpm3;
+    const double kn = rho * d * d * d * d * p.ct0 / (4.0 * M_PI * M_PI);
+    const double kv = rho * d * d * p.ct0 / (p.j0 * p.j0);
+    const double tilt = u0[models::kTilt];
+    const double vn = vb.x() * std::cos(tilt) - vb.z() * std::sin(tilt);
+    const double floor_w = std::sqrt(
+        (lim.thrust_min_n + opt_.thrust_margin_n + kv * vn * vn) / kn);
+    for (int i = 0; i < 4; ++i) umin[i] = std::min(floor_w, umax[i]);
+  }
   Eigen::Matrix<double, kNumActuators, 1> lo, hi;
   for (int i = 0; i < kNumActuators; ++i) {
     lo[i] = std::max(umin[i], u0[i] - rate[i] * tau_act[i]) - u0[i];
@@ -367,14 +392,19 @@ Act IndiController::Step(const Eigen::VectorXd& x,
     du[i] = std::clamp(du[i], lo[i], hi[i]);
   if ((b * du - dnu).norm() > 1e-3 * (1.0 + dnu.norm())) ++saturated_steps_;
 
-  // Torque / power guard on the rotor increments.
+  // Torque / power guard: scales the collective part of the rotor
+  // increments only, so the differential part (attitude) is kept.
   Act out;
   const Eigen::VectorXd zero_rates = Eigen::VectorXd::Zero(kNumActuators);
+  const double mean_du = 0.25 * (du[0] + du[1] + du[2] + du[3]);
   double scale = 1.0;
   for (int it = 0; it < 6; ++it) {
     Eigen::VectorXd xc = xf;
     for (int i = 0; i < kNumActuators; ++i) {
-      out[i] = u0[i] + (i < 4 ? scale : 1.0) * du[i];
+      const double d =
+          i < 4 ? du[i] - mean_du + (mean_du > 0 ? scale : 1.0) * mean_du
+                : du[i];
+      out[i] = u0[i] + d;
       xc[kActuator0 + i] = out[i];
     }
     const models::TiltwingLoads<double> l =
@@ -391,7 +421,7 @@ Act IndiController::Step(const Eigen::VectorXd& x,
     }
     scale *= 0.5;
     if (it == 5) {
-      for (int i = 0; i < 4; ++i) out[i] = std::min(out[i], u0[i]);
+      for (int i = 0; i < 4; ++i) out[i] -= std::max(0.0, mean_du) * scale;
     }
   }
   for (int i = 0; i < kNumActuators; ++i) {

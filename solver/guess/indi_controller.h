@@ -30,15 +30,22 @@ struct IndiOptions {
   double attitude_zeta = 0.9;
   double attitude_rate_limit = 15.0 * M_PI / 180.0;
   double yaw_rate_tau_s = 1.0;
+  // Bank from lateral force (thrust-borne) blends into bank from the
+  // commanded turn rate (wing-borne) between these airspeeds.
+  double coordination_start_mps = 38.0;
+  double coordination_full_mps = 46.0;
   std::array<double, 3> k_velocity = {0.8, 0.8, 1.2};  // 1/s
   double k_integral_ratio = 0.1;
   std::array<double, 3> k_attitude = {3.0, 3.0, 1.5};  // 1/s
   std::array<double, 3> k_rate = {8.0, 8.0, 4.0};      // 1/s
   double roll_limit_rad = 15.0 * M_PI / 180.0;
-  bool filter_measurements = true;  // H(s) on y0 and u0
+  // H(s) on y0 and u0. Off by default: the simulated measurements are
+  // noise-free, and its lag costs the transition its stability margin.
+  bool filter_measurements = false;
   double filter_omega = 40.0;
   double filter_zeta = 0.7;
   double null_space_gain = 0.05;  // per step, toward the trim schedule
+  double thrust_margin_n = 10.0;  // rotor floor: T >= T_min + margin
   int allocation_passes = 7;
   // Actuator time constants of the simulated plant (s).
   double tau_motor_s = 0.08, tau_tilt_s = 0.15, tau_flap_s = 0.05;
