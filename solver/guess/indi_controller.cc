@@ -83,6 +83,10 @@ std::string IndiOptions::Validate() const {
       !s.empty())
     return s;
   if (allocation_passes < 1) return "allocation_passes: must be >= 1";
+  if (auto s = NonNegative("tilt_penalty", tilt_penalty, true); !s.empty())
+    return s;
+  if (auto s = NonNegative("flap_range_rad", flap_range_rad, true); !s.empty())
+    return s;
   // The discrete second-order filter and the actuator lags need dt small.
   if (dt_s > 0.5 * std::min({tau_motor_s, tau_tilt_s, tau_flap_s})) {
     return "dt_s: must be <= half the smallest actuator time constant";
@@ -317,13 +321,13 @@ Act IndiController::Step(const Eigen::VectorXd& x,
   umax[models::kTilt] = lim.tilt_max_rad;
   rate[models::kTilt] = lim.tilt_rate_max;
   tau_act[models::kTilt] = opt_.tau_tilt_s;
-  winv[models::kTilt] = 1.57 * 1.57 / 25.0;
+  winv[models::kTilt] = 1.57 * 1.57 / opt_.tilt_penalty;
   for (int i : {models::kAileron, models::kElevator}) {
     umin[i] = -lim.flap_max_rad;
     umax[i] = lim.flap_max_rad;
     rate[i] = lim.flap_rate_max;
     tau_act[i] = opt_.tau_flap_s;
-    winv[i] = 0.35 * 0.35;
+    winv[i] = opt_.flap_range_rad * opt_.flap_range_rad;
   }
   // Rotor floor: keep every group's thrust above the T_min path constraint
   // (plus a margin) at the current axial inflow, out of windmilling.

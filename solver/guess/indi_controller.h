@@ -47,6 +47,11 @@ struct IndiOptions {
   double null_space_gain = 0.05;  // per step, toward the trim schedule
   double thrust_margin_n = 10.0;  // rotor floor: T >= T_min + margin
   int allocation_passes = 7;
+  // Allocation weights W^-1: rotors by 300 rad/s, tilt by 1.57 rad made
+  // tilt_penalty times dearer (the spec suggests 25; with 25 the conversion
+  // saturates the elevator and departs), flaps by flap_range_rad.
+  double tilt_penalty = 3.0;
+  double flap_range_rad = 0.35;
   // Actuator time constants of the simulated plant (s).
   double tau_motor_s = 0.08, tau_tilt_s = 0.15, tau_flap_s = 0.05;
   models::TiltwingLimits limits;

@@ -13,9 +13,9 @@ namespace m = models;
 namespace {
 
 double Height(const VectorXd& x) { return -x[m::kZ]; }
-constexpr double kMaxClimb = 5.0;
+constexpr double kMaxClimb = 8.0;
 constexpr double kWingBorne = 42.0;
-constexpr double kMaxPitch = 3.0 * M_PI / 180.0;
+constexpr double kMaxPitch = 6.0 * M_PI / 180.0;
 double Airspeed(const VectorXd& x) { return x.segment<3>(m::kU).norm(); }
 
 // Vertical speed in N (down positive).

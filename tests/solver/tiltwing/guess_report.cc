@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   guess::FlightSimOptions opt;
   if (getenv("NOGUARD")) opt.indi.limits.total_power_max_w = 1e9;
   if (getenv("FILTER")) opt.indi.filter_measurements = true;
+  if (getenv("TP")) opt.indi.tilt_penalty = atof(getenv("TP"));
+  if (getenv("FR")) opt.indi.flap_range_rad = atof(getenv("FR"));
   if (getenv("KN")) opt.indi.null_space_gain = atof(getenv("KN"));
   missions::VtolTakeoffSpec to;
   missions::VtolLandingSpec la;

@@ -111,6 +111,44 @@ TEST(PilotSchedule, ChangedHeightsAndVolumeStillGiveFeasibleGuess) {
   ExpectTakeoffGuess(low);
 }
 
+// All four take-off phases flown in turn: each reaches its end condition,
+// and the turn ends on the waypoint's heading, past its Y and near its height.
+// The along-track (X) error and the envelope excursions of the conversion in
+// phase 3 are what the phase sub-problems must repair (docs/tiltwing.md).
+void ExpectFourPhases(const missions::VtolTakeoffSpec& spec) {
+  const m::TiltwingModel model;
+  const std::vector<FlightRecord> recs =
+      FlyTakeoff(model, spec, FlightSimOptions{});
+  ASSERT_EQ(recs.size(), 4u);
+  for (const FlightRecord& r : recs) {
+    ASSERT_EQ(r.status, FlightStatus::kReachedEnd);
+  }
+  const VectorXd e2 = recs[2].final_state(), e3 = recs[3].final_state();
+  EXPECT_GE(-e2[m::kZ], spec.h_climb2_m);
+  EXPECT_GE(e2.head(3).norm(), spec.v_fto_mps);
+  EXPECT_GE(e3[m::kY], spec.waypoint_n.y());
+  EXPECT_NEAR(e3[m::kPsi], spec.waypoint_heading_rad, 15 * kDeg);
+  EXPECT_NEAR(-e3[m::kZ], -spec.waypoint_n.z(), 30.0);
+  EXPECT_NEAR(e3[m::kX], spec.waypoint_n.x(), 600.0);
+  // Phase 4 stays in the envelope: bank within 20 deg, no descent to speak
+  // of, V >= V_FTO.
+  for (int k = 0; k < recs[3].num_samples(); ++k) {
+    const VectorXd x = recs[3].x.col(k);
+    EXPECT_LE(std::abs(x[m::kPhi]), 20 * kDeg + 1e-9) << k;
+    EXPECT_GE(x.head(3).norm(), spec.v_fto_mps) << k;
+  }
+}
+
+TEST(PilotSchedule, TakeoffGuessFliesAllFourPhases) {
+  ExpectFourPhases(missions::VtolTakeoffSpec{});
+}
+
+TEST(PilotSchedule, ChangedWaypointStillFliesAllFourPhases) {
+  missions::VtolTakeoffSpec spec;
+  spec.waypoint_n = {2600.0, 900.0, -420.0};
+  ExpectFourPhases(spec);
+}
+
 TEST(PilotSchedule, SpecsValidate) {
   EXPECT_EQ(missions::VtolTakeoffSpec{}.Validate(), "");
   EXPECT_EQ(missions::VtolLandingSpec{}.Validate(), "");
