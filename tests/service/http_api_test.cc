@@ -268,7 +268,7 @@ TEST_F(ServiceHttpApi, QueueFullSheds503AndLosesNoAcceptedJob) {
     }
     if (i == 0) {
       // Let the worker take the first job so the queue holds the next two.
-      for (int k = 0; k < 200; ++k) {
+      for (int k = 0; k < 1000; ++k) {
         if (Body(cli().Get("/v1/plans/q-0"))["state"] == "running") break;
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
       }

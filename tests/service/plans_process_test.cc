@@ -141,11 +141,26 @@ TEST(ServicePlansProcess, CancelDuringSolveAndExpiryInQueue) {
   DaemonProcess d({"--workers", "1"});
   ASSERT_GT(d.port(), 0);
   auto cli = Connect(d.port());
-  ASSERT_EQ(PostJson(*cli, CruiseDescent("cd-cancel"))->status, 202);
+  // A finer mesh: seconds of solve, so the cancel below lands mid-solve.
+  auto blocker = CruiseDescent("cd-cancel");
+  blocker["mission"]["segments"] = {{"cruise", 200}, {"descent", 200}};
+  ASSERT_EQ(PostJson(*cli, blocker)->status, 202);
+  // Running before the next job arrives: a job with a deadline would
+  // otherwise be queued ahead of it (earliest deadline first).
+  ASSERT_EQ(WaitForIteration(*cli, "cd-cancel", 1)["state"], "running");
   // Waits behind the running solve with a deadline it cannot make.
   auto doomed = CruiseDescent("cd-doomed");
-  doomed["timeout_ms"] = 200;
+  doomed["timeout_ms"] = 50;
   ASSERT_EQ(PostJson(*cli, doomed)->status, 202);
+
+  // Expires while the one worker is busy with cd-cancel, before anything is
+  // cancelled.
+  auto expired = PollUntilDone(*cli, "cd-doomed");
+  EXPECT_EQ(expired["state"], "expired");
+  EXPECT_FALSE(expired.contains("result"));
+  auto list = Body(cli->Get("/v1/plans?state=expired"));
+  ASSERT_EQ(list["count"], 1);
+  EXPECT_EQ(list["jobs"][0]["id"], "cd-doomed");
 
   auto running = WaitForIteration(*cli, "cd-cancel", 2);
   ASSERT_EQ(running["state"], "running");
@@ -159,13 +174,6 @@ TEST(ServicePlansProcess, CancelDuringSolveAndExpiryInQueue) {
   // Polled every SCP iteration: at most one more iteration (plus the one
   // in flight while the poll above answered).
   EXPECT_LE(cancelled["progress"]["iteration"].get<int>(), at_cancel + 2);
-
-  auto expired = PollUntilDone(*cli, "cd-doomed");
-  EXPECT_EQ(expired["state"], "expired");
-  EXPECT_FALSE(expired.contains("result"));
-  auto list = Body(cli->Get("/v1/plans?state=expired"));
-  ASSERT_EQ(list["count"], 1);
-  EXPECT_EQ(list["jobs"][0]["id"], "cd-doomed");
   EXPECT_EQ(d.StopWith(SIGTERM), 0);
 }
 

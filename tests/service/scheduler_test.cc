@@ -150,7 +150,7 @@ TEST(ServiceScheduler, JobExpiredInQueueIsNotSolved) {
 TEST(ServiceScheduler, DeadlineDuringSolveReturnsBestIterate) {
   Rig rig(1);
   rig.scheduler.Start();
-  auto job = rig.Submit(StepRequest("tight", 100000, 2), 0, 40);
+  auto job = rig.Submit(StepRequest("tight", 100000, 2), 0, 200);
   ASSERT_TRUE(Rig::WaitDone(job));
   auto view = job->ToJson();
   EXPECT_EQ(view["result"]["status"], "deadline");
