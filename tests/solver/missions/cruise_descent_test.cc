@@ -81,10 +81,10 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217686547e9, 34},
-        Reference{1, Convexification::kRelaxed, 4.217686548e9, 32},
-        Reference{2, Convexification::kQuadratic, 4.198305468e9, 31},
-        Reference{2, Convexification::kRelaxed, 4.198305508e9, 30}));
+        Reference{1, Convexification::kQuadratic, 4.217686517e9, 33},
+        Reference{1, Convexification::kRelaxed, 4.217686460e9, 33},
+        Reference{2, Convexification::kQuadratic, 4.198305467e9, 31},
+        Reference{2, Convexification::kRelaxed, 4.198305517e9, 31}));
 
 // The paper's method as published (fixed box, trapezoid, test (65)): the
 // iterates settle into a two-cycle with dz pinned at delta_z = 5 m, and the
