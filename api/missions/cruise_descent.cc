@@ -1,5 +1,7 @@
 #include "api/missions/cruise_descent.h"
 
+#include "solver/missions/cruise_descent_nlp.h"
+
 #include <cmath>
 #include <exception>
 #include <numbers>
@@ -299,7 +301,10 @@ json CruiseDescentHandler::Describe() const {
       {"segments",
        {{"cruise", d.cruise_segments}, {"descent", d.descent_segments}}},
       {"solver",
-       {{"method", {{"enum", {"scp", "auto"}}, {"nlp", "not implemented yet"}}},
+       {{"method",
+         {{"enum", {"scp", "nlp", "auto"}},
+          {"nlp",
+           "Problem 1 in (T, theta) by Ipopt collocation, mesh-refined"}}},
         {"mode", {{"enum", {"robust", "paper"}}, {"default", "robust"}}},
         {"transcription",
          {{"enum", {"first_order_hold", "trapezoidal"}},
@@ -457,18 +462,136 @@ json CruiseDescentCertificateJson(const missions::CruiseDescentOutcome& out) {
             {"bound_violation_rel", 1e-6}}}};
 }
 
+namespace {
+
+PlanStatus MapNlpStatus(const missions::CruiseDescentNlpResult& r) {
+  switch (r.refinement.status) {
+    case nlp::Status::kSolved:
+    case nlp::Status::kSolvedAcceptable:
+      return r.certificate.passed ? PlanStatus::kOk : PlanStatus::kNoSolution;
+    case nlp::Status::kMaxIterations:
+    case nlp::Status::kMeshNotConverged:
+      return PlanStatus::kNotConverged;
+    case nlp::Status::kTimeLimit:
+      return PlanStatus::kDeadline;
+    case nlp::Status::kCancelled:
+      return PlanStatus::kCancelled;
+    case nlp::Status::kInfeasible:
+    case nlp::Status::kNumericalFailure:
+      return PlanStatus::kNoSolution;
+    case nlp::Status::kInvalidInput:
+      return PlanStatus::kInvalidInput;
+    case nlp::Status::kNotRun:
+      return PlanStatus::kInternal;
+  }
+  return PlanStatus::kInternal;
+}
+
+// Problem 1 in its original controls (T, theta) by Ipopt collocation with
+// mesh refinement, judged by the same re-integration certificate.
+PlanResponse SolveByNlp(const PlanRequest& request,
+                        const missions::CruiseDescentSpec& spec,
+                        const SolveControl& control) {
+  PlanResponse resp;
+  resp.request_id = request.request_id;
+  missions::CruiseDescentNlpOptions opt;
+  opt.settings.cancel = control.should_cancel;
+  opt.settings.deadline = control.deadline;
+  if (request.solver.tolerance) opt.mesh.tolerance = *request.solver.tolerance;
+  opt.verify.terminal_tolerance = Eigen::Vector4d(1.0, 1.0, 0.1, 0.1);
+  std::string bad = opt.Validate();
+  if (!bad.empty()) {
+    resp.status = PlanStatus::kInvalidInput;
+    resp.message = "/solver: " + bad;
+    return resp;
+  }
+  const missions::CruiseDescentNlpResult r =
+      missions::SolveCruiseDescentNlp(spec, opt);
+  resp.status = MapNlpStatus(r);
+  resp.message = r.refinement.message;
+  if (r.is_solved()) {
+    resp.message += r.certificate.passed
+                        ? "; certified by re-integration"
+                        : "; the certificate failed: " + r.certificate.message;
+  }
+  if (r.is_solved() || !r.trajectory.phases.empty()) {
+    json phases = json::array();
+    const char* names[2] = {"cruise", "descent"};
+    for (int p = 0; p < r.trajectory.num_phases(); ++p) {
+      const ocp::PhaseTrajectory& ph = r.trajectory.phases[p];
+      json j;
+      j["name"] = p < 2 ? names[p] : std::to_string(p);
+      j["t"] = Vec(ph.t);
+      const char* st[4] = {"x", "z", "Vx", "Vz"};
+      for (int i = 0; i < 4 && i < ph.x.rows(); ++i) {
+        j[st[i]] = Vec(ph.x.row(i).transpose());
+      }
+      if (ph.u.rows() >= 2) {
+        j["T"] = Vec(ph.u.row(0).transpose());
+        j["theta_deg"] =
+            Vec(ph.u.row(1).transpose() * (180.0 / std::numbers::pi));
+      }
+      phases.push_back(std::move(j));
+    }
+    resp.trajectory = {{"phases", phases},
+                       {"units",
+                        {{"t", "s"},
+                         {"x", "m"},
+                         {"z", "m"},
+                         {"Vx", "m/s"},
+                         {"Vz", "m/s"},
+                         {"T", "N"},
+                         {"theta_deg", "deg"}}},
+                       {"control_interpolation", "hermite_simpson"}};
+  }
+  json passes = json::array();
+  for (const auto& pass : r.refinement.passes) {
+    passes.push_back(json{{"iterations", pass.nlp_iterations},
+                          {"intervals", pass.intervals},
+                          {"max_error", Num(pass.max_error)}});
+  }
+  resp.report = {
+      {"method", "nlp"},
+      {"nlp_status", std::string(nlp::ToString(r.refinement.status))},
+      {"message", r.refinement.message},
+      {"iterations", r.refinement.total_iterations},
+      {"objective", Num(r.half_thrust_squared)},
+      {"objective_definition", "J = integral of T^2/2 dt (collocation)"},
+      {"thrust_squared_integral", Num(r.thrust_squared_integral)},
+      {"transition_time_s", Num(r.transition_time)},
+      {"mesh",
+       {{"max_error", Num(r.refinement.max_error)},
+        {"tolerance", opt.mesh.tolerance},
+        {"passes", passes}}},
+      {"timings_s", {{"total", Num(r.refinement.total_seconds)}}}};
+  const verify::Certificate& c = r.certificate;
+  double pos = 0.0, vel = 0.0;
+  if (c.terminal_error.size() >= 4) {
+    pos = std::hypot(c.terminal_error[0], c.terminal_error[1]);
+    vel = std::hypot(c.terminal_error[2], c.terminal_error[3]);
+  }
+  resp.certificate = {
+      {"passed", c.passed},
+      {"message", c.message},
+      {"terminal_position_error_m", Num(pos)},
+      {"terminal_velocity_error_mps", Num(vel)},
+      {"max_bound_violation_rel", Num(c.max_bound_violation_rel)},
+      {"worst_constraint", c.worst_constraint},
+      {"dense_points", c.dense_points},
+      {"thresholds",
+       {{"terminal_position_m", 1.0},
+        {"terminal_velocity_mps", 0.1},
+        {"bound_violation_rel", opt.verify.bound_tolerance_rel}}}};
+  return resp;
+}
+
+}  // namespace
+
 PlanResponse CruiseDescentHandler::Solve(const PlanRequest& request,
                                          const SolveControl& control) const {
   PlanResponse resp;
   resp.request_id = request.request_id;
   try {
-    if (request.solver.method == Method::kNlp) {
-      resp.status = PlanStatus::kNotImplemented;
-      resp.message =
-          "cruise_descent: method \"nlp\" is not wired in this build; use "
-          "\"scp\" or \"auto\"";
-      return resp;
-    }
     missions::CruiseDescentSpec spec;
     missions::CruiseDescentSolveOptions opt;
     ValidationErrors errors;
@@ -484,6 +607,9 @@ PlanResponse CruiseDescentHandler::Solve(const PlanRequest& request,
       resp.status = PlanStatus::kInvalidInput;
       resp.message = errors.front().pointer + ": " + errors.front().message;
       return resp;
+    }
+    if (request.solver.method == Method::kNlp) {
+      return SolveByNlp(request, spec, control);
     }
     scp::Control ctl;
     ctl.should_cancel = control.should_cancel;

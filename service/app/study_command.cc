@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "service/app/commands.h"
+#include "service/app/study_rcam.h"
 #include "solver/missions/cruise_descent_solve.h"
 
 namespace vertiplan::app {
@@ -257,8 +258,8 @@ void AddCommon(CLI::App* s, Common* c) {
 void RegisterStudyCommand(CLI::App& app, CommandRegistry& registry) {
   auto* sub = app.add_subcommand(
       "study",
-      "cruise/descent SCP studies: trust-region, monte-carlo, "
-      "tolerance (Markdown tables on stdout)");
+      "studies: cruise/descent SCP trust-region, monte-carlo, "
+      "tolerance; RCAM rcam-monte-carlo (Markdown tables on stdout)");
   sub->require_subcommand(1);
 
   auto* tr =
@@ -289,6 +290,28 @@ void RegisterStudyCommand(CLI::App& app, CommandRegistry& registry) {
   tol->add_option("--repeats", *repeats, "timing repeats (median)")
       ->check(CLI::Range(1, 1000));
   registry.Add(tol, [tola, repeats] { return RunTolerance(*tola, *repeats); });
+
+  auto* rc = sub->add_subcommand(
+      "rcam-monte-carlo",
+      "landing paper, Algorithm 2 / Table 4: RCAM runway-landing Monte Carlo "
+      "over the extrapolation factor");
+  struct Rcam {
+    int samples = 100;
+    unsigned long long seed = 1;
+    std::vector<double> gammas{1.0, 1.2, 1.4, 1.6};
+    int threads = 0;
+  };
+  auto* rca = new Rcam{};
+  rc->add_option("--samples", rca->samples, "samples around each of A, B, C")
+      ->check(CLI::Range(1, 100000));
+  rc->add_option("--seed", rca->seed, "random seed");
+  rc->add_option("--gammas", rca->gammas, "extrapolation factors");
+  rc->add_option("--threads", rca->threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+  registry.Add(rc, [rca] {
+    return RunRcamMonteCarlo(rca->samples, rca->seed, rca->gammas,
+                             rca->threads);
+  });
 }
 
 }  // namespace vertiplan::app

@@ -64,11 +64,21 @@ TEST(CruiseDescentHandler, ValidationGivesAbsolutePointers) {
   EXPECT_TRUE(e.empty());
 }
 
-TEST(CruiseDescentHandler, NlpIsNotImplementedYet) {
+TEST(CruiseDescentHandler, NlpSolvesProblemOneAndCarriesTheCertificate) {
   CruiseDescentHandler h;
   const PlanResponse r = h.Solve(Decoded(Request({}, {{"method", "nlp"}})), {});
-  EXPECT_EQ(r.status, PlanStatus::kNotImplemented);
-  EXPECT_NE(r.message.find("nlp"), std::string::npos);
+  ASSERT_EQ(r.report["method"], "nlp") << r.message;
+  EXPECT_EQ(r.report["nlp_status"], "solved") << r.message;
+  // Table 9's measure; the SCP regression of the same scenario is 8.435e9.
+  const double j = r.report["thrust_squared_integral"].get<double>();
+  EXPECT_NEAR(j, 8.435e9, 0.01 * 8.435e9);
+  ASSERT_EQ(r.trajectory["phases"].size(), 2u);
+  EXPECT_EQ(r.trajectory["phases"][1]["T"].size(),
+            r.trajectory["phases"][1]["t"].size());
+  // The certificate is computed and judged, whatever its verdict.
+  ASSERT_TRUE(r.certificate["passed"].is_boolean());
+  EXPECT_LT(r.certificate["terminal_position_error_m"].get<double>(), 1.0);
+  EXPECT_EQ(r.status == PlanStatus::kOk, r.certificate["passed"].get<bool>());
 }
 
 TEST(CruiseDescentHandler, SolvesCertifiesAndReportsProgress) {
