@@ -63,28 +63,4 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
   return 0;
 }
 
-std::function<int()> AddRcamMonteCarloOptions(CLI::App* study) {
-  struct Opts {
-    bool enabled = false;
-    int samples = 100;
-    unsigned long long seed = 1;
-    std::vector<double> gammas{1.0, 1.2, 1.4, 1.6};
-    int threads = 0;
-  };
-  auto o = std::make_shared<Opts>();
-  study->add_flag(
-      "--rcam-monte-carlo", o->enabled,
-      "RCAM landing Monte Carlo (Algorithm 2, Table 4 of the landing paper)");
-  study->add_option("--samples", o->samples, "samples around each of A, B, C")
-      ->default_val(100);
-  study->add_option("--seed", o->seed, "random seed")->default_val(1);
-  study->add_option("--gammas", o->gammas, "extrapolation factors");
-  study->add_option("--threads", o->threads, "worker threads (0: all cores)")
-      ->default_val(0);
-  return [o]() -> int {
-    if (!o->enabled) return -1;
-    return RunRcamMonteCarlo(o->samples, o->seed, o->gammas, o->threads);
-  };
-}
-
 }  // namespace vertiplan::app
