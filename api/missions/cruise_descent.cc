@@ -464,6 +464,51 @@ json CruiseDescentCertificateJson(const missions::CruiseDescentOutcome& out) {
 
 namespace {
 
+// The "trajectory" of a cached cruise_descent response back into the
+// engine's form, for a warm start. "" or why it cannot be used.
+std::string TrajectoryFromJson(const json& j, ocp::Trajectory* out) {
+  if (!j.is_object() || !j.contains("phases") || !j["phases"].is_array()) {
+    return "cached plan has no phases";
+  }
+  auto row = [](const json& ph, const char* key, Eigen::VectorXd* v) {
+    if (!ph.contains(key) || !ph[key].is_array()) return false;
+    v->resize(static_cast<Eigen::Index>(ph[key].size()));
+    for (size_t i = 0; i < ph[key].size(); ++i) {
+      if (!ph[key][i].is_number()) return false;
+      (*v)[static_cast<Eigen::Index>(i)] = ph[key][i].get<double>();
+    }
+    return true;
+  };
+  ocp::Trajectory t;
+  for (const auto& ph : j["phases"]) {
+    ocp::PhaseTrajectory p;
+    Eigen::VectorXd v;
+    if (!row(ph, "t", &p.t)) return "cached plan has no times";
+    const int n = p.num_nodes();
+    p.x.resize(4, n);
+    const char* st[4] = {"x", "z", "Vx", "Vz"};
+    for (int i = 0; i < 4; ++i) {
+      if (!row(ph, st[i], &v) || v.size() != n) {
+        return std::string("cached plan lacks ") + st[i];
+      }
+      p.x.row(i) = v.transpose();
+    }
+    const int nu = ph.contains("u3") ? 3 : 2;
+    p.u.resize(nu, n);
+    const char* uc[3] = {"u1", "u2", "u3"};
+    for (int i = 0; i < nu; ++i) {
+      if (!row(ph, uc[i], &v) || v.size() != n) {
+        return std::string("cached plan lacks ") + uc[i];
+      }
+      p.u.row(i) = v.transpose();
+    }
+    t.phases.push_back(std::move(p));
+  }
+  t.control_interpolation = ocp::ControlInterpolation::kPiecewiseLinear;
+  *out = std::move(t);
+  return "";
+}
+
 PlanStatus MapNlpStatus(const missions::CruiseDescentNlpResult& r) {
   switch (r.refinement.status) {
     case nlp::Status::kSolved:
@@ -611,6 +656,12 @@ PlanResponse CruiseDescentHandler::Solve(const PlanRequest& request,
     if (request.solver.method == Method::kNlp) {
       return SolveByNlp(request, spec, control);
     }
+    ocp::Trajectory warm;
+    std::string warm_note;
+    if (control.warm_start != nullptr) {
+      warm_note = TrajectoryFromJson(*control.warm_start, &warm);
+      if (warm_note.empty()) opt.warm_start = &warm;
+    }
     scp::Control ctl;
     ctl.should_cancel = control.should_cancel;
     ctl.deadline = control.deadline;
@@ -639,6 +690,14 @@ PlanResponse CruiseDescentHandler::Solve(const PlanRequest& request,
       resp.trajectory = CruiseDescentTrajectoryJson(out);
     }
     resp.report = CruiseDescentReportJson(spec, opt, out);
+    if (control.warm_start != nullptr) {
+      resp.report["warm_start"] = {
+          {"used", out.warm_started},
+          {"message",
+           out.warm_started
+               ? std::string("re-meshed cached plan")
+               : (warm_note.empty() ? out.warm_start_message : warm_note)}};
+    }
     resp.certificate = CruiseDescentCertificateJson(out);
   } catch (const std::exception& ex) {
     resp = {};

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 
+#include "solver/guess/remesh.h"
 #include "solver/transcription/first_order_hold.h"
 #include "solver/transcription/trapezoidal.h"
 
@@ -62,7 +63,12 @@ CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
       return RelaxationGap(tr->ToTrajectory(z), spec.thrust_max_n);
     };
   }
-  out.scp = scp::Solve(*tr, tr->FromTrajectory(setup.guess), so, ctl);
+  ocp::Trajectory guess = setup.guess;
+  if (opt.warm_start != nullptr) {
+    out.warm_start_message = guess::RemeshOnto(*opt.warm_start, &guess);
+    out.warm_started = out.warm_start_message.empty();
+  }
+  out.scp = scp::Solve(*tr, tr->FromTrajectory(guess), so, ctl);
   if (!scp::HasIterate(out.scp.status)) {
     out.certificate.message = "not verified: " + out.scp.message;
     return out;

@@ -24,6 +24,9 @@ struct CruiseDescentSolveOptions {
   // (m, m/s, s); else the paper's epsilon.
   std::optional<double> tolerance;
   conic::Settings conic;
+  // A converged plan of a similar request (same phases), re-meshed and
+  // rescaled onto this one as the initial guess (solver/guess/remesh.h).
+  const ocp::Trajectory* warm_start = nullptr;
 
   std::string Validate() const;
   TranscriptionKind transcription_or_default() const {
@@ -49,6 +52,10 @@ struct CruiseDescentOutcome {
   double thrust_squared_integral = 0.0;
   double transition_time_s = 0.0;
   TranscriptionKind transcription = TranscriptionKind::kTrapezoidal;
+  // Whether options.warm_start seeded the solve, else why not ("" when none
+  // was given).
+  bool warm_started = false;
+  std::string warm_start_message;
 };
 
 // Builds, solves and verifies. Never throws; spec errors come back as

@@ -113,3 +113,41 @@ TEST(CruiseDescentHandler, CancelledSolveSaysSo) {
 
 }  // namespace
 }  // namespace vertiplan::api
+
+namespace vertiplan::api {
+namespace {
+
+TEST(CruiseDescentHandler, WarmStartFromACachedPlanOfASimilarRequest) {
+  CruiseDescentHandler h;
+  const PlanResponse first = h.Solve(Decoded(Request({})), {});
+  ASSERT_EQ(first.status, PlanStatus::kOk) << first.message;
+  // A perturbed repeat: 2 % later arrival.
+  const PlanRequest again = Decoded(Request({{"rta_s", 1530}}));
+  const PlanResponse cold = h.Solve(again, {});
+  SolveControl c;
+  c.warm_start = &first.trajectory;
+  const PlanResponse warm = h.Solve(again, c);
+  ASSERT_EQ(cold.status, PlanStatus::kOk) << cold.message;
+  ASSERT_EQ(warm.status, PlanStatus::kOk) << warm.message;
+  EXPECT_EQ(warm.report["warm_start"]["used"], true) << warm.report.dump();
+  EXPECT_FALSE(cold.report.contains("warm_start"));
+  // The same optimum from either start, to the SCP stopping tolerance (the
+  // two runs stop 9e-4 apart in J; both are certified).
+  const double jc = cold.report["objective"].get<double>();
+  const double jw = warm.report["objective"].get<double>();
+  EXPECT_NEAR(jw, jc, 2e-3 * jc);
+  EXPECT_EQ(warm.certificate["passed"], true);
+  // Measured, not asserted: 33 iterations cold, 32 warm on this repeat; the
+  // robust mode's radius schedule, not the guess, sets the count.
+  EXPECT_LE(warm.report["iterations"].get<int>(),
+            cold.report["iterations"].get<int>() + 5);
+  // A cached plan that does not fit is reported, not used.
+  nlohmann::json junk = {{"phases", nlohmann::json::array()}};
+  c.warm_start = &junk;
+  const PlanResponse refused = h.Solve(again, c);
+  EXPECT_EQ(refused.status, PlanStatus::kOk);
+  EXPECT_EQ(refused.report["warm_start"]["used"], false);
+}
+
+}  // namespace
+}  // namespace vertiplan::api
