@@ -2,6 +2,11 @@
 add_library(vertiplan_options INTERFACE)
 target_compile_options(vertiplan_options INTERFACE -Wall -Wextra -Wpedantic
   -Wno-unused-parameter)
+# GCC 12 at -O3 reports -Wrestrict inside libstdc++'s std::string::insert
+# (a known false positive, GCC bug 105329); it is not about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(vertiplan_options INTERFACE -Wno-restrict)
+endif()
 if(VERTIPLAN_WERROR)
   target_compile_options(vertiplan_options INTERFACE -Werror)
 endif()

@@ -11,5 +11,10 @@ cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$build_dir" -j "$(nproc)" --target vertiplan
 port="${PORT:-8080}"
 export CYCLONEDDS_URI="file://$PWD/deploy/config/cyclonedds-loopback.xml"
-echo "vertiplan: serving on http://127.0.0.1:${port}  (try: curl -s http://127.0.0.1:${port}/health/live)" >&2
-exec "$build_dir/vertiplan" serve --listen "127.0.0.1:${port}" "$@"
+cat >&2 <<MSG
+vertiplan: starting on http://127.0.0.1:${port} (Ctrl-C or SIGTERM drains and stops). Try:
+  curl -s http://127.0.0.1:${port}/health/live
+  curl -s -H 'Prefer: wait=10' -H 'Content-Type: application/json' \\
+       --data @proto/json/v1/examples/cruise_descent_scenario1.json http://127.0.0.1:${port}/v1/plans
+MSG
+exec "$build_dir/service/vertiplan" serve --listen "127.0.0.1:${port}" "$@"
