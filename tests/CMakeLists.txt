@@ -2,9 +2,12 @@
 # Each folder with tests has a CMakeLists.txt calling vertiplan_add_gtest().
 include(GoogleTest)
 
-# vertiplan_add_gtest(NAME <name> SOURCES <files...> LIBS <targets...> [LABELS <l...>] [TIMEOUT <s>])
+# vertiplan_add_gtest(NAME <name> SOURCES <files...> LIBS <targets...> [LABELS <l...>]
+#                     [TIMEOUT <s>] [RESOURCE_LOCK <name>])
+# RESOURCE_LOCK serialises tests that share something global, e.g. the DDS
+# domain: a test daemon serving every site would answer another test's requests.
 function(vertiplan_add_gtest)
-  cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "NAME;TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
@@ -17,6 +20,9 @@ function(vertiplan_add_gtest)
   set(_props TIMEOUT ${T_TIMEOUT})
   if(T_LABELS)
     list(APPEND _props LABELS "${T_LABELS}")
+  endif()
+  if(T_RESOURCE_LOCK)
+    list(APPEND _props RESOURCE_LOCK ${T_RESOURCE_LOCK})
   endif()
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
 endfunction()

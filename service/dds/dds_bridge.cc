@@ -44,8 +44,10 @@ void DdsBridge::Stop() {
   if (heartbeat_.joinable()) heartbeat_.join();
   if (transport_) {
     transport_->Stop();
-    logging::Info("dds transport stopped",
-                  {{"requests_taken", transport_->requests_taken()}});
+    logging::Info(
+        "dds transport stopped",
+        {{"requests_taken", transport_->requests_taken()},
+         {"requests_left_while_draining", transport_->requests_dropped()}});
   }
 }
 

@@ -27,7 +27,8 @@ class DdsBridge : public dds::DdsIntake {
   // Creates the transport (refused without a loopback-only CYCLONEDDS_URI)
   // and starts ingress. "" or why not.
   std::string Start(const ServiceConfig& config, const std::string& version);
-  // Draining: new requests are answered "draining"; results still flow.
+  // Draining: new requests are left unanswered (another replica may serve
+  // them); results of admitted jobs still flow.
   void StopIntake();
   // Unregisters everything and leaves the DDS domain. Idempotent.
   void Stop();

@@ -219,14 +219,14 @@ void DdsTransport::TakeRequests() {
       req.priority = s->priority;
       req.deadline_ns = s->deadline_ns;
       ++requests_taken_;
-      std::optional<nlohmann::json> now;
+      // A draining instance stays silent rather than answering "draining":
+      // another replica serving the site may answer, and a client takes the
+      // first result it sees for its id.
       if (!intake_open_) {
-        now = nlohmann::json{{"request_id", req.request_id},
-                             {"status", "draining"},
-                             {"message", "the service is shutting down"}};
-      } else {
-        now = intake_->Submit(req);
+        ++requests_dropped_;
+        continue;
       }
+      std::optional<nlohmann::json> now = intake_->Submit(req);
       if (now) PublishResult(req.request_id, req.site_id, *now);
     }
     dds_return_loan(request_reader_, samples, n);

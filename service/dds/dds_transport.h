@@ -73,7 +73,8 @@ class DdsTransport {
   // Stops intake, unregisters every result instance and the service status,
   // and deletes the participant. Idempotent.
   void Stop();
-  // Stops taking requests (drain) but keeps publishing results.
+  // Draining: requests are no longer admitted (and not answered, so that
+  // another replica may); results of admitted jobs are still published.
   void StopIntake();
 
   void PublishResult(const std::string& request_id, const std::string& site_id,
@@ -86,6 +87,8 @@ class DdsTransport {
   int matched_request_writers() const;
   int matched_result_readers() const;
   int64_t requests_taken() const { return requests_taken_.load(); }
+  // Requests taken while draining and left for another replica.
+  int64_t requests_dropped() const { return requests_dropped_.load(); }
 
  private:
   DdsTransport(const DdsOptions& options, DdsIntake* intake);
@@ -113,6 +116,7 @@ class DdsTransport {
   std::atomic<bool> stop_{false};
   std::atomic<bool> intake_open_{true};
   std::atomic<int64_t> requests_taken_{0};
+  std::atomic<int64_t> requests_dropped_{0};
   std::atomic<int> queue_depth_{0};
   std::atomic<bool> ready_{false};
 
