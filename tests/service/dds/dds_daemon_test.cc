@@ -25,6 +25,14 @@ const std::string kExample = std::string(VERTIPLAN_SOURCE_DIR) +
                              "/proto/json/v1/examples/"
                              "cruise_descent_scenario1.json";
 
+// Every DDS process of the tests runs with the loopback-only config, whatever
+// the caller's environment holds.
+const std::string kLoopbackUri = std::string("CYCLONEDDS_URI=file://") +
+                                 VERTIPLAN_SOURCE_DIR +
+                                 "/deploy/config/cyclonedds-loopback.xml";
+
+std::string Client() { return kLoopbackUri + " " + kClient; }
+
 struct CommandRun {
   int exit_code = -1;
   std::string out;
@@ -59,7 +67,7 @@ std::string WriteRequest(const nlohmann::json& body) {
 
 CommandRun Request(const nlohmann::json& body, int timeout_s = 60) {
   std::string file = WriteRequest(body);
-  CommandRun r = RunCommand(kClient + " request " + file + " --timeout " +
+  CommandRun r = RunCommand(Client() + " request " + file + " --timeout " +
                             std::to_string(timeout_s));
   std::remove(file.c_str());
   return r;
@@ -96,7 +104,7 @@ TEST(DdsDaemon, RefusesToStartWithoutLoopbackConfig) {
 }
 
 TEST(DdsDaemon, RealSolveRoundTripLateJoinerAndInputError) {
-  DaemonProcess d(DdsServe("", "rt"));
+  DaemonProcess d(DdsServe("VP-DDS", "rt"), {kLoopbackUri});
   ASSERT_GT(d.port(), 0);
   nlohmann::json req = Example();
   req["request_id"] = "dds-rt-1";
@@ -111,7 +119,7 @@ TEST(DdsDaemon, RealSolveRoundTripLateJoinerAndInputError) {
 
   // A fleet manager that joins after the result was published still gets it.
   CommandRun w =
-      RunCommand(kClient + " watch --site VP-DDS --count 1 --timeout 20");
+      RunCommand(Client() + " watch --site VP-DDS --count 1 --timeout 20");
   ASSERT_EQ(w.exit_code, 0) << w.out;
   EXPECT_EQ(nlohmann::json::parse(w.out)["request_id"], "dds-rt-1");
 
@@ -140,8 +148,8 @@ TEST(DdsDaemon, RealSolveRoundTripLateJoinerAndInputError) {
 }
 
 TEST(DdsDaemon, DisjointSitesAnswerEachRequestExactlyOnce) {
-  DaemonProcess a(DdsServe("VP-A", "shard-a"));
-  DaemonProcess b(DdsServe("VP-B,VP-C", "shard-b"));
+  DaemonProcess a(DdsServe("VP-A", "shard-a"), {kLoopbackUri});
+  DaemonProcess b(DdsServe("VP-B,VP-C", "shard-b"), {kLoopbackUri});
   ASSERT_GT(a.port(), 0);
   ASSERT_GT(b.port(), 0);
   nlohmann::json req = Example();
