@@ -224,12 +224,13 @@ bool Scheduler::Finish(const std::shared_ptr<Job>& job, JobState state,
     total_s =
         std::chrono::duration<double>(*job->finished - job->created).count();
   }
-  job->cv.notify_all();
-  idle_cv_.notify_all();
+  // Metrics first: a waiter woken below may read them at once.
   if (metrics_) {
     metrics_->CountRequest(job->transport, std::string(JobStateName(state)));
     metrics_->ObserveRequestDuration(total_s);
   }
+  job->cv.notify_all();
+  idle_cv_.notify_all();
   if (finish_observer_) finish_observer_(job);
   return true;
 }
