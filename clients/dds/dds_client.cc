@@ -8,23 +8,15 @@
 #include <thread>
 
 #include "proto/dds/qos.h"
+#include "proto/dds/wire.h"
 #include "vertiplan_dds.h"
 
 namespace vertiplan::clients::dds {
 namespace pdds = ::vertiplan::proto::dds;
+using ::vertiplan::proto::dds::CheckLoopbackConfig;
+using ::vertiplan::proto::dds::CopyBounded;
+
 namespace {
-
-template <size_t N>
-void CopyBounded(char (&dst)[N], const std::string& src) {
-  size_t n = std::min(src.size(), N - 1);
-  std::memcpy(dst, src.data(), n);
-  dst[n] = '\0';
-}
-
-bool MulticastOff(const std::string& text) {
-  return text.find("<AllowMulticast>false</AllowMulticast>") !=
-         std::string::npos;
-}
 
 DdsClient::Result ToResult(const vertiplan_dds_PlanResult& s) {
   DdsClient::Result r;
@@ -71,30 +63,9 @@ std::string NewRequestId() {
 }
 
 std::optional<DdsClient> DdsClient::Create(std::string* error) {
-  const char* uri = std::getenv("CYCLONEDDS_URI");
-  if (uri == nullptr || *uri == '\0') {
-    *error =
-        "CYCLONEDDS_URI is not set; refusing to use DDS without a "
-        "loopback-only config (deploy/config/cyclonedds-loopback.xml)";
-    return std::nullopt;
-  }
-  std::string value(uri);
-  if (value.find('<') == std::string::npos) {
-    std::string path = value.rfind("file://", 0) == 0 ? value.substr(7) : value;
-    FILE* f = std::fopen(path.c_str(), "r");
-    if (f == nullptr) {
-      *error = "CYCLONEDDS_URI: cannot read '" + path + "'";
-      return std::nullopt;
-    }
-    std::string text;
-    char buf[4096];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
-    std::fclose(f);
-    value = text;
-  }
-  if (!MulticastOff(value)) {
-    *error = "CYCLONEDDS_URI config must set AllowMulticast to false";
+  std::string refused = CheckLoopbackConfig(std::getenv("CYCLONEDDS_URI"));
+  if (!refused.empty()) {
+    *error = refused;
     return std::nullopt;
   }
   DdsClient c;

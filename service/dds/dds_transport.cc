@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "proto/dds/qos.h"
-#include "service/dds/loopback_config.h"
+#include "proto/dds/wire.h"
 #include "service/dds/result_sample.h"
 #include "vertiplan_dds.h"
 
@@ -22,16 +22,12 @@ using ::vertiplan::proto::dds::ServiceStatusQos;
 using ::vertiplan::proto::dds::SitePartition;
 using ::vertiplan::proto::dds::StatusQos;
 
+using ::vertiplan::proto::dds::CheckLoopbackConfig;
+using ::vertiplan::proto::dds::CopyBounded;
+
 namespace {
 
 constexpr int kMaxTake = 16;
-
-template <size_t N>
-void CopyBounded(char (&dst)[N], const std::string& src) {
-  size_t n = std::min(src.size(), N - 1);
-  std::memcpy(dst, src.data(), n);
-  dst[n] = '\0';
-}
 
 std::string DdsError(const char* what, dds_return_t rc) {
   return std::string(what) + ": " + dds_strretcode(rc);

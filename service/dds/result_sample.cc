@@ -1,17 +1,14 @@
 #include "service/dds/result_sample.h"
 
+#include "proto/dds/wire.h"
+
 #include <algorithm>
 #include <cstring>
 
 namespace vertiplan::service::dds {
-namespace {
+using ::vertiplan::proto::dds::CopyBounded;
 
-template <size_t N>
-void CopyBounded(char (&dst)[N], const std::string& src) {
-  size_t n = std::min(src.size(), N - 1);
-  std::memcpy(dst, src.data(), n);
-  dst[n] = '\0';
-}
+namespace {
 
 double NumberOr(const nlohmann::json& j, const char* key, double fallback) {
   auto it = j.find(key);

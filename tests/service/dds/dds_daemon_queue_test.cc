@@ -12,51 +12,24 @@
 #include "service/api_pipeline.h"
 #include "service/daemon.h"
 #include "service/logging.h"
+#include "tests/service/dds/dds_test_util.h"
 #include "tests/service/step_mission.h"
 
 namespace vertiplan::service {
 namespace {
 
-const std::string kClient =
-    std::string(VERTIPLAN_BINARY_DIR) + "/clients/dds/vertiplan-dds";
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-CommandRun RunCommand(const std::string& cmd) {
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-CommandRun Request(const std::string& id, int steps, int step_ms) {
+dds_testing::CommandRun Request(const std::string& id, int steps, int step_ms) {
   nlohmann::json body = {
       {"request_id", id},
       {"site_id", "VP-Q"},
       {"vehicle", "test"},
       {"mission",
        {{"kind", "test_steps"}, {"steps", steps}, {"step_ms", step_ms}}}};
-  char name[] = "/tmp/vertiplan-dds-q-XXXXXX";
-  int fd = mkstemp(name);
-  close(fd);
-  std::ofstream(name) << body.dump();
-  CommandRun r = RunCommand(kClient + " request " + name + " --timeout 30");
-  std::remove(name);
-  return r;
+  return dds_testing::RequestOverDds(body, 30);
 }
 
 TEST(DdsDaemonQueue, FullQueueAnswersBusyAndLosesNoAcceptedJob) {
-  std::string uri = std::string("file://") + VERTIPLAN_SOURCE_DIR +
-                    "/deploy/config/cyclonedds-loopback.xml";
-  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  setenv("CYCLONEDDS_URI", dds_testing::kLoopbackUri.c_str(), 1);
   logging::Configure("json", "warn", "stderr");
   ServiceConfig c;
   c.listen = "127.0.0.1:0";
@@ -83,13 +56,13 @@ TEST(DdsDaemonQueue, FullQueueAnswersBusyAndLosesNoAcceptedJob) {
   }
   ASSERT_EQ(daemon.context().queue.size(), 1u);
   for (int i = 0; i < 2; ++i) {
-    CommandRun shed = Request("q-shed-" + std::to_string(i), 1, 0);
+    dds_testing::CommandRun shed = Request("q-shed-" + std::to_string(i), 1, 0);
     EXPECT_EQ(shed.exit_code, 1) << shed.out;
     auto j = nlohmann::json::parse(shed.out, nullptr, false);
     ASSERT_TRUE(j.is_object()) << shed.out;
     EXPECT_EQ(j["code"], "queue_full") << shed.out;
   }
-  CommandRun a = first.get(), b = second.get();
+  dds_testing::CommandRun a = first.get(), b = second.get();
   EXPECT_EQ(a.exit_code, 0) << a.out;
   EXPECT_EQ(b.exit_code, 0) << b.out;
   EXPECT_EQ(nlohmann::json::parse(a.out)["status"], "ok");

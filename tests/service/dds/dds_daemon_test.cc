@@ -13,42 +13,25 @@
 #include <string>
 
 #include "tests/service/daemon_process.h"
+#include "tests/service/dds/dds_test_util.h"
 
 namespace vertiplan::service {
 namespace {
 
+using dds_testing::CommandRun;
+using dds_testing::kClient;
+using dds_testing::RunCommand;
 using testing::DaemonProcess;
 
-const std::string kClient =
-    std::string(VERTIPLAN_BINARY_DIR) + "/clients/dds/vertiplan-dds";
 const std::string kExample = std::string(VERTIPLAN_SOURCE_DIR) +
                              "/proto/json/v1/examples/"
                              "cruise_descent_scenario1.json";
 
 // Every DDS process of the tests runs with the loopback-only config, whatever
 // the caller's environment holds.
-const std::string kLoopbackUri = std::string("CYCLONEDDS_URI=file://") +
-                                 VERTIPLAN_SOURCE_DIR +
-                                 "/deploy/config/cyclonedds-loopback.xml";
+const std::string kLoopbackUri = "CYCLONEDDS_URI=" + dds_testing::kLoopbackUri;
 
 std::string Client() { return kLoopbackUri + " " + kClient; }
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-CommandRun RunCommand(const std::string& cmd) {
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 nlohmann::json Example() {
   std::ifstream in(kExample);
@@ -57,20 +40,8 @@ nlohmann::json Example() {
   return nlohmann::json::parse(s.str());
 }
 
-std::string WriteRequest(const nlohmann::json& body) {
-  char name[] = "/tmp/vertiplan-dds-daemon-XXXXXX";
-  int fd = mkstemp(name);
-  close(fd);
-  std::ofstream(name) << body.dump();
-  return name;
-}
-
-CommandRun Request(const nlohmann::json& body, int timeout_s = 60) {
-  std::string file = WriteRequest(body);
-  CommandRun r = RunCommand(Client() + " request " + file + " --timeout " +
-                            std::to_string(timeout_s));
-  std::remove(file.c_str());
-  return r;
+CommandRun Request(const nlohmann::json& body) {
+  return dds_testing::RequestOverDds(body, 60);
 }
 
 bool LogHas(const DaemonProcess& d, const std::string& msg) {

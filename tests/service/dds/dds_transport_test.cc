@@ -14,43 +14,19 @@
 #include <vector>
 
 #include "proto/dds/qos.h"
+#include "tests/service/dds/dds_test_util.h"
 #include "vertiplan_dds.h"
 
 namespace vertiplan::service::dds {
 namespace {
 
-const std::string kClient =
-    std::string(VERTIPLAN_BINARY_DIR) + "/clients/dds/vertiplan-dds";
+using dds_testing::CommandRun;
+using dds_testing::kClient;
+using dds_testing::RunCommand;
+using dds_testing::WriteTemp;
 
 void UseLoopbackConfig() {
-  std::string uri = std::string("file://") + VERTIPLAN_SOURCE_DIR +
-                    "/deploy/config/cyclonedds-loopback.xml";
-  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-}
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-CommandRun RunCommand(const std::string& cmd) {
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string WriteRequest(const nlohmann::json& body) {
-  char name[] = "/tmp/vertiplan-dds-req-XXXXXX";
-  int fd = mkstemp(name);
-  close(fd);
-  std::ofstream(name) << body.dump();
-  return name;
+  setenv("CYCLONEDDS_URI", dds_testing::kLoopbackUri.c_str(), 1);
 }
 
 // Records requests; answers each with a canned result from a worker thread,
@@ -146,9 +122,9 @@ TEST(DdsTransport, RoundTripThroughTheClientProcess) {
   auto t = Make({}, &intake, "rt");
   ASSERT_NE(t, nullptr);
   Worker w(t.get(), &intake);
-  std::string file = WriteRequest({{"request_id", "rt-1"},
-                                   {"site_id", "VP-RT"},
-                                   {"mission", {{"kind", "cruise_descent"}}}});
+  std::string file = WriteTemp({{"request_id", "rt-1"},
+                                {"site_id", "VP-RT"},
+                                {"mission", {{"kind", "cruise_descent"}}}});
   CommandRun r = RunCommand(kClient + " request " + file + " --timeout 20");
   std::remove(file.c_str());
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -186,7 +162,7 @@ TEST(DdsTransport, ImmediateRejectionReachesTheClient) {
   auto t = Make({"VP-BUSY"}, &intake, "busy");
   ASSERT_NE(t, nullptr);
   std::string file =
-      WriteRequest({{"request_id", "busy-1"}, {"site_id", "VP-BUSY"}});
+      WriteTemp({{"request_id", "busy-1"}, {"site_id", "VP-BUSY"}});
   CommandRun r = RunCommand(kClient + " request " + file + " --timeout 20");
   std::remove(file.c_str());
   EXPECT_EQ(r.exit_code, 1) << r.out;
@@ -205,7 +181,7 @@ TEST(DdsTransport, DisjointSitesAreServedExactlyOnce) {
     std::string id =
         std::string("shard-") + site + "-" +
         std::to_string(a_in.requests.size() + b_in.requests.size());
-    std::string file = WriteRequest({{"request_id", id}, {"site_id", site}});
+    std::string file = WriteTemp({{"request_id", id}, {"site_id", site}});
     CommandRun r = RunCommand(kClient + " request " + file + " --timeout 20");
     std::remove(file.c_str());
     EXPECT_EQ(r.exit_code, 0) << r.out;

@@ -1,4 +1,4 @@
-#include "service/dds/loopback_config.h"
+#include "proto/dds/wire.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <string>
 
-namespace vertiplan::service::dds {
+namespace vertiplan::proto::dds {
 namespace {
 
 std::string WriteTemp(const std::string& text) {
@@ -73,4 +73,4 @@ TEST(LoopbackConfig, InlineFragment) {
 }
 
 }  // namespace
-}  // namespace vertiplan::service::dds
+}  // namespace vertiplan::proto::dds

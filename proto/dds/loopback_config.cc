@@ -1,10 +1,10 @@
-#include "service/dds/loopback_config.h"
+#include "proto/dds/wire.h"
 
 #include <fstream>
 #include <regex>
 #include <sstream>
 
-namespace vertiplan::service::dds {
+namespace vertiplan::proto::dds {
 namespace {
 
 std::string CheckText(const std::string& xml, const std::string& where) {
@@ -54,4 +54,4 @@ std::string CheckLoopbackConfig(const char* uri) {
   return "";
 }
 
-}  // namespace vertiplan::service::dds
+}  // namespace vertiplan::proto::dds
