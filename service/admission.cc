@@ -137,8 +137,10 @@ Admission Admit(ServiceContext& ctx, const std::string& body,
   if (j.contains("mission") && j["mission"].is_object()) {
     job->mission = StringField(j["mission"], "kind");
   }
-  if (j.contains("priority") && j["priority"].is_number_integer()) {
-    job->priority = j["priority"].get<int>();
+  // Validation accepts any integral number (3 and 3.0 alike), so read it the
+  // same way: is_number_integer() alone dropped 3.0 to the default 0.
+  if (j.contains("priority") && j["priority"].is_number()) {
+    job->priority = static_cast<int>(j["priority"].get<double>());
   }
   job->created = std::chrono::steady_clock::now();
   job->created_wall = std::chrono::system_clock::now();

@@ -2,7 +2,7 @@
 # Each folder with tests has a CMakeLists.txt calling vertiplan_add_gtest().
 include(GoogleTest)
 
-# vertiplan_add_gtest(NAME <name> SOURCES <files...> LIBS <targets...> [LABELS <l...>]
+# vertiplan_add_gtest(NAME <name> SOURCES <files...> LIBS <targets...> [LABELS <l>]
 #                     [TIMEOUT <s>] [RESOURCE_LOCK <name>])
 # RESOURCE_LOCK serialises tests that share something global, e.g. the DDS
 # domain: a test daemon serving every site would answer another test's requests.
@@ -19,6 +19,14 @@ function(vertiplan_add_gtest)
     VERTIPLAN_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(_props TIMEOUT ${T_TIMEOUT})
   if(T_LABELS)
+    # CMake 3.25's gtest_discover_tests flattens list-valued properties, so a
+    # second label would silently become a bogus property name: refuse it.
+    list(LENGTH T_LABELS _n_labels)
+    if(_n_labels GREATER 1)
+      message(FATAL_ERROR "vertiplan_add_gtest(${T_NAME}): one label only "
+                          "(got '${T_LABELS}'); gtest_discover_tests cannot "
+                          "pass several")
+    endif()
     list(APPEND _props LABELS "${T_LABELS}")
   endif()
   if(T_RESOURCE_LOCK)

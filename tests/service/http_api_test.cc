@@ -287,6 +287,20 @@ TEST_F(ServiceHttpApi, QueueFullSheds503AndLosesNoAcceptedJob) {
             3.0);
 }
 
+TEST_F(ServiceHttpApi, IntegralFloatPriorityIsKept) {
+  Start();
+  auto r = StepRequest("prio-float", 1, 0);
+  r["priority"] = 3.0;
+  ASSERT_EQ(PostJson(cli(), r)->status, 202);
+  auto job = PollUntilDone(cli(), "prio-float");
+  EXPECT_EQ(job["priority"], 3);
+  auto bad = StepRequest("prio-frac", 1, 0);
+  bad["priority"] = 2.5;
+  auto res = PostJson(cli(), bad);
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400) << res->body;
+}
+
 TEST_F(ServiceHttpApi, ExpiresInQueueBehindALongJob) {
   Start();
   auto blocker = StepRequest("blocker", 100000, 2);
