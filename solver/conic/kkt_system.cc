@@ -169,10 +169,12 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     signs_[newpos_[i]] = sign0[i];
     shift_[newpos_[i]] = sign0[i] * options_.static_reg;
   }
-  b_.assign(dim_, 0.0);
-  x_.assign(dim_, 0.0);
-  r_.assign(dim_, 0.0);
-  dx_.assign(dim_, 0.0);
+  for (Rhs& r : rhs_) {
+    r.b.assign(dim_, 0.0);
+    r.x.assign(dim_, 0.0);
+    r.r.assign(dim_, 0.0);
+    r.dx.assign(dim_, 0.0);
+  }
 
   if (use_eigen_) {
     eigen_matrix_ = SparseMatrix(dim_, dim_);
@@ -291,66 +293,161 @@ void KktSystem::MulUnshifted(const double* x, double* y) const {
   for (int j = 0; j < dim_; ++j) y[j] = -shift_[j] * x[j];
   for (int j = 0; j < dim_; ++j) {
     const double xj = x[j];
-    double acc = 0.0;
-    for (int k = colptr_[j]; k < colptr_[j + 1]; ++k) {
+    const int last = colptr_[j + 1] - 1;  // the diagonal (rows sorted)
+    double acc = values_[last] * xj;
+    for (int k = colptr_[j]; k < last; ++k) {
       const int i = rows_[k];
       const double v = values_[k];
-      if (i == j) {
-        acc += v * xj;
-      } else {
-        y[i] += v * xj;
-        acc += v * x[i];
-      }
+      y[i] += v * xj;
+      acc += v * x[i];
     }
     y[j] += acc;
   }
 }
 
+void KktSystem::MulUnshifted2(const double* x1, double* y1, const double* x2,
+                              double* y2) const {
+  for (int j = 0; j < dim_; ++j) {
+    y1[j] = -shift_[j] * x1[j];
+    y2[j] = -shift_[j] * x2[j];
+  }
+  for (int j = 0; j < dim_; ++j) {
+    const double a1 = x1[j], a2 = x2[j];
+    const int last = colptr_[j + 1] - 1;  // the diagonal (rows sorted)
+    double acc1 = values_[last] * a1, acc2 = values_[last] * a2;
+    for (int k = colptr_[j]; k < last; ++k) {
+      const int i = rows_[k];
+      const double v = values_[k];
+      y1[i] += v * a1;
+      y2[i] += v * a2;
+      acc1 += v * x1[i];
+      acc2 += v * x2[i];
+    }
+    y1[j] += acc1;
+    y2[j] += acc2;
+  }
+}
+
+void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
+  const int nc = p_ + m_;
+  double* b = r->b.data();
+  for (int i = 0; i < n_; ++i) b[newpos_[i]] = rx[i];
+  for (int i = 0; i < nc; ++i) b[newpos_[n_ + i]] = rz[i];
+  for (int i = n_ + nc; i < dim_; ++i) b[newpos_[i]] = 0.0;
+}
+
+void KktSystem::Store(const Rhs& r, double* x, double* z) const {
+  const int nc = p_ + m_;
+  for (int i = 0; i < n_; ++i) x[i] = r.x[newpos_[i]];
+  for (int i = 0; i < nc; ++i) z[i] = r.x[newpos_[n_ + i]];
+}
+
+void KktSystem::SolveInPlace(double* v) {
+  if (use_eigen_) {
+    eigen_work_ = Eigen::Map<const Eigen::VectorXd>(v, dim_);
+    eigen_work_ = eigen_->solve(eigen_work_);
+    std::copy(eigen_work_.data(), eigen_work_.data() + dim_, v);
+  } else {
+    ldl_.Solve(v);
+  }
+}
+
+void KktSystem::SolveRefine(int count) {
+  const bool fused = count == 2 && !use_eigen_;
+  for (int c = 0; c < count; ++c) {
+    Rhs& r = rhs_[c];
+    r.x = r.b;
+    r.rhs_norm = InfNorm(r.b);
+    r.tol =
+        options_.refinement_abs_tol + options_.refinement_rel_tol * r.rhs_norm;
+    r.steps = 0;
+  }
+  if (fused) {
+    ldl_.Solve2(rhs_[0].x.data(), rhs_[1].x.data());
+    MulUnshifted2(rhs_[0].x.data(), rhs_[0].r.data(), rhs_[1].x.data(),
+                  rhs_[1].r.data());
+  } else {
+    for (int c = 0; c < count; ++c) {
+      SolveInPlace(rhs_[c].x.data());
+      MulUnshifted(rhs_[c].x.data(), rhs_[c].r.data());
+    }
+  }
+  for (int c = 0; c < count; ++c) {
+    Rhs& r = rhs_[c];
+    for (int i = 0; i < dim_; ++i) r.r[i] = r.b[i] - r.r[i];
+    r.err = InfNorm(r.r);
+    r.active = r.err > r.tol && options_.refinement_steps > 0;
+  }
+  // Refinement against the unregularised matrix: stop at the tolerance,
+  // after the step limit, or when a step gains less than 5x.
+  for (;;) {
+    Rhs* act[2];
+    int na = 0;
+    for (int c = 0; c < count; ++c) {
+      if (rhs_[c].active) act[na++] = &rhs_[c];
+    }
+    if (na == 0) break;
+    for (int a = 0; a < na; ++a) act[a]->dx = act[a]->r;
+    if (na == 2 && !use_eigen_) {
+      ldl_.Solve2(act[0]->dx.data(), act[1]->dx.data());
+    } else {
+      for (int a = 0; a < na; ++a) SolveInPlace(act[a]->dx.data());
+    }
+    for (int a = 0; a < na; ++a) {
+      Rhs& r = *act[a];
+      for (int i = 0; i < dim_; ++i) r.dx[i] += r.x[i];
+    }
+    // r is free once dx holds the candidate; reuse it for its residual.
+    if (na == 2) {
+      MulUnshifted2(act[0]->dx.data(), act[0]->r.data(), act[1]->dx.data(),
+                    act[1]->r.data());
+    } else {
+      MulUnshifted(act[0]->dx.data(), act[0]->r.data());
+    }
+    for (int a = 0; a < na; ++a) {
+      Rhs& r = *act[a];
+      for (int i = 0; i < dim_; ++i) r.r[i] = r.b[i] - r.r[i];
+      const double err_new = InfNorm(r.r);
+      ++r.steps;
+      if (!(err_new < r.err)) {
+        // Not better: keep x.
+        r.active = false;
+        continue;
+      }
+      std::swap(r.x, r.dx);
+      const double ratio = r.err / err_new;
+      r.err = err_new;
+      r.active =
+          r.err > r.tol && ratio >= 5.0 && r.steps < options_.refinement_steps;
+    }
+  }
+  last_refinements_ = rhs_[0].steps;
+  for (int c = 1; c < count; ++c) {
+    last_refinements_ = std::max<double>(last_refinements_, rhs_[c].steps);
+  }
+  last_rhs_norm_ = rhs_[count - 1].rhs_norm;
+}
+
 double KktSystem::Solve(const double* rx, const double* rz, double* x,
                         double* z) {
-  const int nc = p_ + m_;
-  for (int i = 0; i < n_; ++i) b_[newpos_[i]] = rx[i];
-  for (int i = 0; i < nc; ++i) b_[newpos_[n_ + i]] = rz[i];
-  for (int i = n_ + nc; i < dim_; ++i) b_[newpos_[i]] = 0.0;
-  auto solve_in_place = [this](std::vector<double>& v) {
-    if (use_eigen_) {
-      eigen_work_ = Eigen::Map<const Eigen::VectorXd>(v.data(), dim_);
-      eigen_work_ = eigen_->solve(eigen_work_);
-      std::copy(eigen_work_.data(), eigen_work_.data() + dim_, v.begin());
-    } else {
-      ldl_.Solve(v.data());
-    }
-  };
-  x_ = b_;
-  solve_in_place(x_);
-  last_rhs_norm_ = InfNorm(b_);
-  const double tol = options_.refinement_abs_tol +
-                     options_.refinement_rel_tol * last_rhs_norm_;
-  MulUnshifted(x_.data(), r_.data());
-  for (int i = 0; i < dim_; ++i) r_[i] = b_[i] - r_[i];
-  double err = InfNorm(r_);
-  int steps = 0;
-  for (; steps < options_.refinement_steps && err > tol; ++steps) {
-    dx_ = r_;
-    solve_in_place(dx_);
-    for (int i = 0; i < dim_; ++i) dx_[i] += x_[i];
-    // r_ is free once dx_ holds the candidate; reuse it for its residual.
-    MulUnshifted(dx_.data(), r_.data());
-    for (int i = 0; i < dim_; ++i) r_[i] = b_[i] - r_[i];
-    const double err_new = InfNorm(r_);
-    if (!(err_new < err)) {
-      // Not better: keep x_, restore its residual norm only.
-      break;
-    }
-    std::swap(x_, dx_);
-    const double ratio = err / err_new;
-    err = err_new;
-    if (ratio < 5.0) break;
+  Load(rx, rz, &rhs_[0]);
+  SolveRefine(1);
+  Store(rhs_[0], x, z);
+  return rhs_[0].err;
+}
+
+void KktSystem::Solve2(const double* rx1, const double* rz1, double* x1,
+                       double* z1, const double* rx2, const double* rz2,
+                       double* x2, double* z2, double* err, double* rhs_norm) {
+  Load(rx1, rz1, &rhs_[0]);
+  Load(rx2, rz2, &rhs_[1]);
+  SolveRefine(2);
+  Store(rhs_[0], x1, z1);
+  Store(rhs_[1], x2, z2);
+  for (int c = 0; c < 2; ++c) {
+    err[c] = rhs_[c].err;
+    rhs_norm[c] = rhs_[c].rhs_norm;
   }
-  last_refinements_ = steps;
-  for (int i = 0; i < n_; ++i) x[i] = x_[newpos_[i]];
-  for (int i = 0; i < nc; ++i) z[i] = x_[newpos_[n_ + i]];
-  return err;
 }
 
 SparseMatrix KktSystem::Matrix() const {

@@ -53,6 +53,12 @@ class KktSystem {
   // Solves K [x; z] = [rx; rz] (sizes n and p + m). rhs and sol may alias.
   // Returns the final refinement residual (inf-norm).
   double Solve(const double* rx, const double* rz, double* x, double* z);
+  // Two systems with the same factorisation in fused passes (the constant and
+  // the affine direction). Returns the two final residuals in err[0..1] and
+  // the right-hand sides' inf-norms in rhs_norm[0..1].
+  void Solve2(const double* rx1, const double* rz1, double* x1, double* z1,
+              const double* rx2, const double* rz2, double* x2, double* z2,
+              double* err, double* rhs_norm);
 
   // Changes the static regularisation; call FillData() and FillCones()
   // afterwards. Does not allocate.
@@ -75,6 +81,21 @@ class KktSystem {
 
  private:
   void MulUnshifted(const double* x, double* y) const;
+  // y1 = K x1 and y2 = K x2 in one pass over the matrix.
+  void MulUnshifted2(const double* x1, double* y1, const double* x2,
+                     double* y2) const;
+  // One right-hand side in permuted order with its refinement state.
+  struct Rhs {
+    std::vector<double> b, x, r, dx;
+    double err = 0.0, rhs_norm = 0.0, tol = 0.0;
+    int steps = 0;
+    bool active = false;
+  };
+  void Load(const double* rx, const double* rz, Rhs* r);
+  void Store(const Rhs& r, double* x, double* z) const;
+  // Solves and refines rhs_[0 .. count).
+  void SolveRefine(int count);
+  void SolveInPlace(double* v);
 
   Options options_;
   int n_ = 0, p_ = 0, m_ = 0, dim_ = 0;
@@ -106,7 +127,7 @@ class KktSystem {
   double last_refinements_ = 0;
   double last_rhs_norm_ = 0;
   // Work vectors (permuted order).
-  std::vector<double> b_, x_, r_, dx_;
+  Rhs rhs_[2];
   Eigen::VectorXd eigen_work_;
 };
 

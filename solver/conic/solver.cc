@@ -132,6 +132,12 @@ struct Solver::Impl {
                                       double dtau_r, const Vec& dsr,
                                       double dkappa_r, double denom, Vec* out_x,
                                       Vec* out_z, Vec* out_s);
+  // The two halves of Direction(), for a fused solve: the cone part of the
+  // right-hand side into tmp_c, and the directions from x1, z1.
+  void DirectionRhs(const Vec& dzr, const Vec& dsr);
+  std::pair<double, double> DirectionFinish(double dtau_r, const Vec& dsr,
+                                            double dkappa_r, double denom,
+                                            Vec* out_x, Vec* out_z, Vec* out_s);
   double MaxStep(const Vec& dxs, const Vec& dzs, double dt, double dk) const;
   void Finish(Status st, const char* msg);
 };
@@ -238,11 +244,7 @@ void Solver::Impl::Finish(Status st, const char* msg) {
   info.message = msg;
 }
 
-std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
-                                                  const Vec& dzr, double dtau_r,
-                                                  const Vec& dsr,
-                                                  double dkappa_r, double denom,
-                                                  Vec* ox, Vec* oz, Vec* os) {
+void Solver::Impl::DirectionRhs(const Vec& dzr, const Vec& dsr) {
   // w1 = W (lambda \ d_s) on the cone rows.
   if (m) {
     cones.DivideByLambda(dsr.data() + p, w2.data());
@@ -250,9 +252,13 @@ std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
   }
   tmp_c = dzr;
   if (m) tmp_c.tail(m) -= w1.head(m);
-  auto ts = Clock::now();
-  info.kkt_residual = kkt.Solve(dxr.data(), tmp_c.data(), x1.data(), z1.data());
-  info.linear_solve_time_s += Seconds(ts, Clock::now());
+}
+
+std::pair<double, double> Solver::Impl::DirectionFinish(double dtau_r,
+                                                        const Vec& dsr,
+                                                        double dkappa_r,
+                                                        double denom, Vec* ox,
+                                                        Vec* oz, Vec* os) {
   const double num =
       dtau_r - dkappa_r / tau - qs.dot(x1) - bs.dot(z1) - 2.0 * Pxi.dot(x1);
   const double dtau = num / denom;
@@ -268,6 +274,18 @@ std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
   }
   const double dkappa = (dkappa_r - kappa * dtau) / tau;
   return {dtau, dkappa};
+}
+
+std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
+                                                  const Vec& dzr, double dtau_r,
+                                                  const Vec& dsr,
+                                                  double dkappa_r, double denom,
+                                                  Vec* ox, Vec* oz, Vec* os) {
+  DirectionRhs(dzr, dsr);
+  auto ts = Clock::now();
+  info.kkt_residual = kkt.Solve(dxr.data(), tmp_c.data(), x1.data(), z1.data());
+  info.linear_solve_time_s += Seconds(ts, Clock::now());
+  return DirectionFinish(dtau_r, dsr, dkappa_r, denom, ox, oz, os);
 }
 
 double Solver::Impl::MaxStep(const Vec& dxs, const Vec& dzs, double dt,
@@ -417,8 +435,8 @@ Status Solver::Impl::Run() {
   };
 
   double kkt_worst = 0.0;
-  auto note_residual = [&](double err) {
-    const double rel = err / std::max(1.0, kkt.last_rhs_norm());
+  auto note_residual = [&](double err, double rhs_norm) {
+    const double rel = err / std::max(1.0, rhs_norm);
     kkt_worst = std::isfinite(rel) ? std::max(kkt_worst, rel)
                                    : std::numeric_limits<double>::infinity();
   };
@@ -520,25 +538,29 @@ Status Solver::Impl::Run() {
         failure = "KKT factorisation failed";
         break;
       }
-      // Constant direction: K [x2; z2] = [-q; b].
-      auto ts = Clock::now();
-      tmp_n = -qs;
-      kkt_worst = 0.0;
-      note_residual(kkt.Solve(tmp_n.data(), bs.data(), x2.data(), z2.data()));
-      info.linear_solve_time_s += Seconds(ts, Clock::now());
-      Pxi = Px / tau;
-      denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) - Pxi.dot(x) / tau -
-              kappa / tau;
-      rtau = -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
-      // Affine direction.
+      // Constant direction K [x2; z2] = [-q; b] and the affine one, sharing
+      // the passes over the factor.
       d_s.setZero();
       if (m) {
         cones.LambdaSquared(lam2.data());
         d_s.tail(m) = -lam2.head(m);
       }
+      DirectionRhs(rz, d_s);
+      auto ts = Clock::now();
+      tmp_n = -qs;
+      kkt_worst = 0.0;
+      double errs[2], norms[2];
+      kkt.Solve2(tmp_n.data(), bs.data(), x2.data(), z2.data(), rx.data(),
+                 tmp_c.data(), x1.data(), z1.data(), errs, norms);
+      info.linear_solve_time_s += Seconds(ts, Clock::now());
+      for (int c = 0; c < 2; ++c) note_residual(errs[c], norms[c]);
+      info.kkt_residual = errs[1];
+      Pxi = Px / tau;
+      denom = qs.dot(x2) + bs.dot(z2) + 2.0 * Pxi.dot(x2) - Pxi.dot(x) / tau -
+              kappa / tau;
+      rtau = -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
       std::tie(dtau_a, dkappa_a) =
-          Direction(rx, rz, rtau, d_s, -tau * kappa, denom, &dxa, &dza, &dsa);
-      note_residual(info.kkt_residual);
+          DirectionFinish(rtau, d_s, -tau * kappa, denom, &dxa, &dza, &dsa);
       alpha_aff = std::min(1.0, MaxStep(dsa, dza, dtau_a, dkappa_a));
       sigma = std::clamp(std::pow(1.0 - alpha_aff, 3), 0.0, 1.0);
       // Combined direction with the Mehrotra correction (damped in the first
@@ -556,7 +578,7 @@ Status Solver::Impl::Run() {
       d_z = (1.0 - sigma) * rz;
       std::tie(dtau, dkappa) = Direction(d_x, d_z, (1.0 - sigma) * rtau, d_s,
                                          dkappa_r, denom, &dx, &dz, &ds);
-      note_residual(info.kkt_residual);
+      note_residual(info.kkt_residual, kkt.last_rhs_norm());
       const bool finite = dx.allFinite() && dz.allFinite() && ds.allFinite() &&
                           std::isfinite(dtau) && std::isfinite(dkappa);
       // An inaccurate solve (ill-conditioned KKT matrix): retry with a larger

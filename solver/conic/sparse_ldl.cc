@@ -8,101 +8,150 @@ bool SparseLdl::Analyze(int n, const int* ap, const int* ai) {
   n_ = n;
   ap_ = ap;
   ai_ = ai;
-  etree_.assign(n, -1);
-  lnz_.assign(n, 0);
-  iwork_.assign(n, 0);
+  std::vector<int> etree(n, -1), lnz(n, 0), flag(n, 0);
   for (int j = 0; j < n; ++j) {
-    iwork_[j] = j;
+    if (ap[j + 1] <= ap[j] || ai[ap[j + 1] - 1] != j) return false;
+    flag[j] = j;
     for (int p = ap[j]; p < ap[j + 1]; ++p) {
       int i = ai[p];
-      if (i > j) return false;
-      while (iwork_[i] != j) {
-        if (etree_[i] == -1) etree_[i] = j;
-        lnz_[i]++;
-        iwork_[i] = j;
-        i = etree_[i];
+      if (i > j || (p > ap[j] && i <= ai[p - 1])) return false;
+      while (flag[i] != j) {
+        if (etree[i] == -1) etree[i] = j;
+        lnz[i]++;
+        flag[i] = j;
+        i = etree[i];
       }
     }
   }
   lp_.assign(n + 1, 0);
-  for (int i = 0; i < n; ++i) lp_[i + 1] = lp_[i] + lnz_[i];
-  li_.assign(lp_[n], 0);
-  lx_.assign(lp_[n], 0.0);
+  for (int i = 0; i < n; ++i) lp_[i + 1] = lp_[i] + lnz[i];
+  const int nnz = lp_[n];
+  li_.assign(nnz, 0);
+  lx_.assign(nnz, 0.0);
+  rp_.assign(n + 1, 0);
+  rc_.assign(nnz, 0);
+  rpos_.assign(nnz, 0);
   d_.assign(n, 0.0);
   dinv_.assign(n, 0.0);
-  yidx_.assign(n, 0);
-  elim_.assign(n, 0);
-  next_.assign(n, 0);
-  marker_.assign(n, 0);
   y_.assign(n, 0.0);
-  return true;
+  // Symbolic pass of the up-looking factorisation: the pattern of row k is
+  // the union of the elimination-tree paths from the entries of column k,
+  // processed in topological order.
+  std::vector<int> next(lp_.begin(), lp_.end() - 1), stack(n), elim(n);
+  std::vector<char> marker(n, 0);
+  int t_out = 0;
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    for (int p = ap[k]; p < ap[k + 1] - 1; ++p) {
+      int len = 0;
+      for (int i = ai[p]; i != -1 && i < k && !marker[i]; i = etree[i]) {
+        marker[i] = 1;
+        elim[len++] = i;
+      }
+      while (len > 0) stack[--top] = elim[--len];
+    }
+    rp_[k] = t_out;
+    for (int t = top; t < n; ++t) {
+      const int c = stack[t];
+      marker[c] = 0;
+      rc_[t_out] = c;
+      rpos_[t_out] = next[c];
+      li_[next[c]] = k;
+      ++next[c];
+      ++t_out;
+    }
+  }
+  rp_[n] = t_out;
+  return t_out == nnz;
 }
 
 int SparseLdl::Factor(const double* ax, const signed char* signs, double eps,
                       double delta) {
   const int n = n_;
+  const int* ap = ap_;
+  const int* ai = ai_;
+  const int* lp = lp_.data();
+  const int* li = li_.data();
+  const int* rc = rc_.data();
+  const int* rpos = rpos_.data();
+  double* lx = lx_.data();
+  double* y = y_.data();
+  double* dinv = dinv_.data();
   int regularised = 0;
-  for (int i = 0; i < n; ++i) {
-    next_[i] = lp_[i];
-    marker_[i] = 0;
-    y_[i] = 0.0;
-  }
   for (int k = 0; k < n; ++k) {
-    int nnz_y = 0;
-    double dk = 0.0;
-    for (int p = ap_[k]; p < ap_[k + 1]; ++p) {
-      const int b = ai_[p];
-      if (b == k) {
-        dk = ax[p];
-        continue;
-      }
-      y_[b] = ax[p];
-      if (marker_[b]) continue;
-      // Walk the elimination tree up to k to get the pattern of row k.
-      int ne = 0;
-      int next = b;
-      while (next != -1 && next < k && !marker_[next]) {
-        marker_[next] = 1;
-        elim_[ne++] = next;
-        next = etree_[next];
-      }
-      while (ne > 0) yidx_[nnz_y++] = elim_[--ne];
-    }
-    for (int t = nnz_y - 1; t >= 0; --t) {
-      const int c = yidx_[t];
-      const int end = next_[c];
-      const double yc = y_[c];
-      for (int p = lp_[c]; p < end; ++p) y_[li_[p]] -= lx_[p] * yc;
-      li_[end] = k;
-      const double lv = yc * dinv_[c];
-      lx_[end] = lv;
+    const int diag = ap[k + 1] - 1;
+    for (int p = ap[k]; p < diag; ++p) y[ai[p]] = ax[p];
+    double dk = ax[diag];
+    for (int t = rp_[k]; t < rp_[k + 1]; ++t) {
+      const int c = rc[t];
+      const int end = rpos[t];
+      const double yc = y[c];
+      y[c] = 0.0;
+      for (int p = lp[c]; p < end; ++p) y[li[p]] -= lx[p] * yc;
+      const double lv = yc * dinv[c];
+      lx[end] = lv;
       dk -= yc * lv;
-      next_[c] = end + 1;
-      y_[c] = 0.0;
-      marker_[c] = 0;
     }
-    if (!std::isfinite(dk)) return -1;
+    if (!std::isfinite(dk)) {
+      // Leave the work vector clean for the next factorisation.
+      for (int i = 0; i < n; ++i) y[i] = 0.0;
+      return -1;
+    }
     if (signs[k] * dk <= eps) {
       dk = signs[k] * delta;
       ++regularised;
     }
     d_[k] = dk;
-    dinv_[k] = 1.0 / dk;
+    dinv[k] = 1.0 / dk;
   }
   return regularised;
 }
 
 void SparseLdl::Solve(double* x) const {
   const int n = n_;
+  const int* lp = lp_.data();
+  const int* li = li_.data();
+  const double* lx = lx_.data();
   for (int i = 0; i < n; ++i) {
     const double xi = x[i];
-    for (int p = lp_[i]; p < lp_[i + 1]; ++p) x[li_[p]] -= lx_[p] * xi;
+    for (int p = lp[i]; p < lp[i + 1]; ++p) x[li[p]] -= lx[p] * xi;
   }
   for (int i = 0; i < n; ++i) x[i] *= dinv_[i];
   for (int i = n - 1; i >= 0; --i) {
     double xi = x[i];
-    for (int p = lp_[i]; p < lp_[i + 1]; ++p) xi -= lx_[p] * x[li_[p]];
+    for (int p = lp[i]; p < lp[i + 1]; ++p) xi -= lx[p] * x[li[p]];
     x[i] = xi;
+  }
+}
+
+void SparseLdl::Solve2(double* x, double* y) const {
+  const int n = n_;
+  const int* lp = lp_.data();
+  const int* li = li_.data();
+  const double* lx = lx_.data();
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[i], yi = y[i];
+    for (int p = lp[i]; p < lp[i + 1]; ++p) {
+      const double l = lx[p];
+      const int r = li[p];
+      x[r] -= l * xi;
+      y[r] -= l * yi;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    x[i] *= dinv_[i];
+    y[i] *= dinv_[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    double xi = x[i], yi = y[i];
+    for (int p = lp[i]; p < lp[i + 1]; ++p) {
+      const double l = lx[p];
+      const int r = li[p];
+      xi -= l * x[r];
+      yi -= l * y[r];
+    }
+    x[i] = xi;
+    y[i] = yi;
   }
 }
 

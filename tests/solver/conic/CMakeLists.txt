@@ -34,3 +34,7 @@ vertiplan_add_gtest(NAME conic_cbf_test
   SOURCES cbf_reader_test.cc
   LIBS conic_test_support
   LABELS slow)
+vertiplan_add_gtest(NAME conic_cbf_writer_test
+  SOURCES cbf_writer_test.cc
+  LIBS conic_test_support
+  LABELS conic)
