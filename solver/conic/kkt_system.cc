@@ -273,8 +273,15 @@ bool KktSystem::Factor() {
     eigen_factorized_ = eigen_->info() == Eigen::Success;
     return eigen_factorized_;
   }
-  regularised_ = ldl_.Factor(values_.data(), signs_.data(),
-                             options_.dynamic_eps, options_.dynamic_delta);
+  regularised_ =
+      ldl_.Factor(values_.data(), signs_.data(), options_.dynamic_eps,
+                  options_.dynamic_delta, relative_pivoting_);
+  if (regularised_ < 0 && !relative_pivoting_) {
+    relative_pivoting_ = true;
+    regularised_ =
+        ldl_.Factor(values_.data(), signs_.data(), options_.dynamic_eps,
+                    options_.dynamic_delta, true);
+  }
   return regularised_ >= 0;
 }
 

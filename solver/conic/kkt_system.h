@@ -47,8 +47,13 @@ class KktSystem {
   // gives the matrix used for the initial point). Returns false if a cone
   // expansion is not representable.
   bool FillCones(const ConeSet& cones);
-  // Numeric factorisation. Returns false on a non-finite pivot.
+  // Numeric factorisation. Returns false on a non-finite pivot. After such
+  // a failure the dynamic regularisation switches to the relative mode
+  // (SparseLdl::Factor) until ResetPivoting(); the call that failed is
+  // retried once in that mode.
   bool Factor();
+  void ResetPivoting() { relative_pivoting_ = false; }
+  bool relative_pivoting() const { return relative_pivoting_; }
 
   // Solves K [x; z] = [rx; rz] (sizes n and p + m). rhs and sol may alias.
   // Returns the final refinement residual (inf-norm).
@@ -124,6 +129,7 @@ class KktSystem {
   bool use_eigen_ = false;
   bool eigen_factorized_ = false;
   int regularised_ = 0;
+  bool relative_pivoting_ = false;
   double last_refinements_ = 0;
   double last_rhs_norm_ = 0;
   // Work vectors (permuted order).

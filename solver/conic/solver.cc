@@ -350,6 +350,7 @@ Status Solver::Impl::Run() {
     info.solve_time_s = Seconds(t_start, Clock::now());
     return status;
   };
+  kkt.ResetPivoting();
   if (!InitialPoint()) {
     return finish(Status::kNumericalError,
                   "numerical error in the initial KKT solve");

@@ -1,5 +1,6 @@
 #include "solver/conic/sparse_ldl.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vertiplan::conic {
@@ -66,7 +67,7 @@ bool SparseLdl::Analyze(int n, const int* ap, const int* ai) {
 }
 
 int SparseLdl::Factor(const double* ax, const signed char* signs, double eps,
-                      double delta) {
+                      double delta, bool relative) {
   const int n = n_;
   const int* ap = ap_;
   const int* ai = ai_;
@@ -82,6 +83,9 @@ int SparseLdl::Factor(const double* ax, const signed char* signs, double eps,
     const int diag = ap[k + 1] - 1;
     for (int p = ap[k]; p < diag; ++p) y[ai[p]] = ax[p];
     double dk = ax[diag];
+    // Size of the terms that were summed into dk: the pivot is only known to
+    // about 1e-16 * mag.
+    double mag = std::abs(dk);
     for (int t = rp_[k]; t < rp_[k + 1]; ++t) {
       const int c = rc[t];
       const int end = rpos[t];
@@ -90,15 +94,22 @@ int SparseLdl::Factor(const double* ax, const signed char* signs, double eps,
       for (int p = lp[c]; p < end; ++p) y[li[p]] -= lx[p] * yc;
       const double lv = yc * dinv[c];
       lx[end] = lv;
-      dk -= yc * lv;
+      const double upd = yc * lv;
+      dk -= upd;
+      mag += std::abs(upd);
     }
-    if (!std::isfinite(dk)) {
+    if (!std::isfinite(dk) || !(mag < 1e200)) {
       // Leave the work vector clean for the next factorisation.
       for (int i = 0; i < n; ++i) y[i] = 0.0;
       return -1;
     }
-    if (signs[k] * dk <= eps) {
-      dk = signs[k] * delta;
+    // A pivot of the wrong sign or tiny is replaced by sign * delta; in the
+    // relative mode both are scaled by the terms the pivot came from, so a
+    // pivot lost in the cancellation of huge terms does not make the next
+    // columns of L explode (seen on badly scaled SCP subproblems).
+    const double scale = relative ? std::max(1.0, mag) : 1.0;
+    if (signs[k] * dk <= eps * scale) {
+      dk = signs[k] * delta * scale;
       ++regularised;
     }
     d_[k] = dk;

@@ -20,10 +20,12 @@ class SparseLdl {
   bool Analyze(int n, const int* col_ptr, const int* row_idx);
 
   // values: entries in the pattern given to Analyze. signs: +1 / -1 expected
-  // sign of each pivot. Returns the number of regularised pivots, or -1 on a
-  // non-finite pivot.
+  // sign of each pivot. A pivot p with sign * p <= eps becomes sign * delta;
+  // `relative`: both thresholds are multiplied by max(1, sum of the
+  // magnitudes of the terms p was computed from). Returns the number of
+  // regularised pivots, or -1 on a non-finite pivot (or terms above 1e200).
   int Factor(const double* values, const signed char* signs, double eps,
-             double delta);
+             double delta, bool relative = false);
 
   // x := (L D L')^-1 x.
   void Solve(double* x) const;
