@@ -381,8 +381,12 @@ void KktSystem::SolveRefine(int count) {
   }
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
-    for (int i = 0; i < dim_; ++i) r.r[i] = r.b[i] - r.r[i];
-    r.err = InfNorm(r.r);
+    double e = 0.0;
+    for (int i = 0; i < dim_; ++i) {
+      r.r[i] = r.b[i] - r.r[i];
+      e = std::max(e, std::abs(r.r[i]));
+    }
+    r.err = e;
     r.active = r.err > r.tol && options_.refinement_steps > 0;
   }
   // Refinement against the unregularised matrix: stop at the tolerance,
@@ -413,8 +417,11 @@ void KktSystem::SolveRefine(int count) {
     }
     for (int a = 0; a < na; ++a) {
       Rhs& r = *act[a];
-      for (int i = 0; i < dim_; ++i) r.r[i] = r.b[i] - r.r[i];
-      const double err_new = InfNorm(r.r);
+      double err_new = 0.0;
+      for (int i = 0; i < dim_; ++i) {
+        r.r[i] = r.b[i] - r.r[i];
+        err_new = std::max(err_new, std::abs(r.r[i]));
+      }
       ++r.steps;
       if (!(err_new < r.err)) {
         // Not better: keep x.
