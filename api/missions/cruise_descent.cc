@@ -117,6 +117,7 @@ PlanStatus MapStatus(const missions::CruiseDescentOutcome& out) {
       return PlanStatus::kDeadline;
     case scp::Status::kCancelled:
       return PlanStatus::kCancelled;
+    case scp::Status::kInfeasible:  // the mission cannot be flown as posed
     case scp::Status::kSubproblemInfeasible:
     case scp::Status::kSubproblemFailed:
       return PlanStatus::kNoSolution;
@@ -393,6 +394,8 @@ json CruiseDescentReportJson(const missions::CruiseDescentSpec& spec,
          {"accepted", h.accepted},
          {"virtual_control_l1", Num(h.virtual_control_l1)},
          {"max_defect", Num(h.max_defect)},
+         {"max_dynamics_defect", Num(h.max_dynamics_defect)},
+         {"max_path_violation", Num(h.max_path_violation)},
          {"relaxation_gap", Num(h.relaxation_gap)},
          {"subproblem",
           {{"status", std::string(conic::ToString(h.subproblem_status))},

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 #include "solver/conic/solver.h"
 #include "solver/scp/subproblem.h"
@@ -21,7 +22,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 void MeasureStep(const transcription::VariableLayout& lay,
                  const Eigen::VectorXd& z, const Eigen::VectorXd& zbar,
                  const Options& opt, double radius, IterationRecord* rec,
-                 bool* within_tolerance) {
+                 bool* within_tolerance, double* box_fraction) {
+  double frac = 0.0;  // largest |step| / (radius * delta)
   int nx_max = 0;
   for (int p = 0; p < lay.num_phases(); ++p)
     nx_max = std::max(nx_max, lay.nx(p));
@@ -38,6 +40,7 @@ void MeasureStep(const transcription::VariableLayout& lay,
         const int c = lay.state(p, k) + j;
         const double step = std::abs(z[c] - zbar[c]);
         m = std::max(m, step);
+        if (std::isfinite(d)) frac = std::max(frac, step / d);
         if (step >= (1.0 - 1e-3) * d) ++rec->trust_region_active_state[j];
       }
       rec->step_state[j] = std::max(rec->step_state[j], m);
@@ -46,12 +49,15 @@ void MeasureStep(const transcription::VariableLayout& lay,
     const int c = lay.duration(p);
     const double step = std::abs(z[c] - zbar[c]);
     rec->step_duration[p] = step;
-    if (step >= (1.0 - 1e-3) * radius * opt.trust_region_duration[p]) {
+    const double dd = radius * opt.trust_region_duration[p];
+    if (std::isfinite(dd)) frac = std::max(frac, step / dd);
+    if (step >= (1.0 - 1e-3) * dd) {
       ++rec->trust_region_active_duration[p];
     }
     if (step > opt.tolerance_duration[p]) ok = false;
   }
   *within_tolerance = ok;
+  *box_fraction = std::min(frac, 1.0);
 }
 
 Status FromConic(conic::Status s) {
@@ -76,6 +82,8 @@ std::string_view ToString(Status status) {
       return "subproblem_failed";
     case Status::kTrustRegionCollapsed:
       return "trust_region_collapsed";
+    case Status::kInfeasible:
+      return "infeasible";
     case Status::kCancelled:
       return "cancelled";
     case Status::kDeadline:
@@ -125,23 +133,43 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   double merit_bar = 0.0;
   double cost_bar = 0.0;
   double maxdef_bar = 0.0;
+  double last_dyn = 0.0, last_path = 0.0;  // parts of maxdef_bar
+  std::vector<double> merit_history;  // reference merit after each iteration
+  merit_history.reserve(options.max_iterations);
+  auto stalled = [&] {
+    const int w = options.stall_iterations;
+    const int n = static_cast<int>(merit_history.size());
+    if (w <= 0 || n <= w || maxdef_bar <= options.infeasible_defect) {
+      return false;
+    }
+    const double before = merit_history[n - 1 - w];
+    return before - merit_bar <=
+           options.stall_tolerance * std::max(1.0, std::abs(before));
+  };
 
-  auto evaluate = [&](const Eigen::VectorXd& z, double* cost, double* l1,
-                      double* maxdef) {
+  // Cost, l1 of the scaled defects and path-row violations, and their
+  // maxima (dynamics defect rows, path rows).
+  struct Eval {
+    double cost = 0.0, l1 = 0.0, max_dyn = 0.0, max_path = 0.0;
+    double max() const { return std::max(max_dyn, max_path); }
+  };
+  auto evaluate = [&](const Eigen::VectorXd& z) {
     const Clock::time_point t0 = Clock::now();
-    *cost = tr.Cost(z);
+    Eval e;
+    e.cost = tr.Cost(z);
     tr.Defects(z, defects);
     const Eigen::ArrayXd sd =
         (defects.array() * sub.defect_row_scale().array()).abs();
-    *l1 = sd.sum();
-    *maxdef = sd.size() ? sd.maxCoeff() : 0.0;
+    e.l1 = sd.sum();
+    e.max_dyn = sd.size() ? sd.maxCoeff() : 0.0;
     if (path_rows.size()) {
       tr.PathRows(z, path_rows);
       const Eigen::ArrayXd pv = path_rows.array().max(0.0);
-      *l1 += pv.sum();
-      *maxdef = std::max(*maxdef, pv.maxCoeff());
+      e.l1 += pv.sum();
+      e.max_path = pv.maxCoeff();
     }
     res.timings.evaluate_s += Seconds(t0, Clock::now());
+    return e;
   };
 
   {
@@ -173,9 +201,12 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     res.timings.linearize_assemble_s += rec.assemble_time_s;
     const double js = sub.cost_scale();
     if (first) {
-      double l1 = 0.0;
-      evaluate(zbar, &cost_bar, &l1, &maxdef_bar);
-      merit_bar = cost_bar / js + lambda * l1;
+      const Eval e = evaluate(zbar);
+      cost_bar = e.cost;
+      maxdef_bar = e.max();
+      last_dyn = e.max_dyn;
+      last_path = e.max_path;
+      merit_bar = cost_bar / js + lambda * e.l1;
       first = false;
     }
     const conic::Problem& qp = sub.problem();
@@ -228,12 +259,16 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     rec.virtual_control_l1 = sub.VirtualControlL1(x);
     rec.model_objective = (model - lambda * rec.virtual_control_l1) * js;
     bool step_ok = false;
-    MeasureStep(tr.layout(), zc, zbar, options, radius, &rec, &step_ok);
-    double cost_c = 0.0, l1_c = 0.0, maxdef_c = 0.0;
-    evaluate(zc, &cost_c, &l1_c, &maxdef_c);
+    double box_fraction = 1.0;
+    MeasureStep(tr.layout(), zc, zbar, options, radius, &rec, &step_ok,
+                &box_fraction);
+    const Eval ec = evaluate(zc);
+    const double cost_c = ec.cost, maxdef_c = ec.max();
     rec.cost = cost_c;
     rec.max_defect = maxdef_c;
-    rec.merit = cost_c / js + lambda * l1_c;
+    rec.max_dynamics_defect = ec.max_dyn;
+    rec.max_path_violation = ec.max_path;
+    rec.merit = cost_c / js + lambda * ec.l1;
     if (control.diagnostic) rec.relaxation_gap = control.diagnostic(zc);
 
     bool converged = false;
@@ -252,7 +287,13 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
                                          std::max(1.0, std::abs(merit_bar));
       rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
       converged = rec.accepted && defect_ok && (step_ok || flat);
-      if (predicted < -tiny) {
+      // The model value is only as exact as the conic solve: an increase
+      // within its gap tolerance is noise, not a reference off the convex
+      // constraints.
+      const double noise =
+          10.0 * (options.conic.tol_gap_abs +
+                  options.conic.tol_gap_rel * std::max(1.0, std::abs(model)));
+      if (predicted < -std::max(tiny, noise)) {
         // The reference violates the convex constraints (e.g. a guess off
         // its boundary conditions): any subproblem solution is progress.
         rec.accepted = true;
@@ -264,15 +305,30 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
         converged = true;
       }
       if (!rec.accepted || rec.rho < options.rho1) {
-        r *= options.shrink;
+        // Shrink from the step actually taken: a step well inside the box
+        // would come back unchanged from a box that is merely halved.
+        r *= options.shrink * std::max(box_fraction, 1e-2);
       } else if (rec.rho >= options.rho2) {
         r = std::min(r * options.grow, options.max_radius_factor);
+      }
+      if (rec.accepted && ec.max_dyn > options.defect_tolerance &&
+          maxdef_c <= options.endgame_defect) {
+        // Endgame: what defect is left is the second-order error of the
+        // step itself (~ c r^2); the next step's Newton part removes it, so
+        // a radius with c r^2 below the tolerance lands within it at once,
+        // instead of halving r over many iterations at the noise level.
+        r = std::min(r, (radius / options.radius_factor) *
+                            std::sqrt(options.endgame_safety *
+                                      options.defect_tolerance / ec.max_dyn));
+        r = std::max(r, 2.0 * options.min_radius_factor);
       }
     }
     if (rec.accepted) {
       zbar.swap(zc);
       cost_bar = cost_c;
       maxdef_bar = maxdef_c;
+      last_dyn = ec.max_dyn;
+      last_path = ec.max_path;
       merit_bar = rec.merit;
       if (!converged) {
         t0 = Clock::now();
@@ -293,6 +349,39 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
                 std::to_string(it);
       break;
     }
+    // Stall with a defect that stays: the reference merit (mostly penalty)
+    // no longer falls, so more iterations will not make the plan flyable.
+    merit_history.push_back(merit_bar);
+    if (robust && stalled()) {
+      status = Status::kInfeasible;
+      break;
+    }
+  }
+  double vc = 0.0;  // virtual control of the last accepted subproblem
+  for (const IterationRecord& h : res.history) {
+    if (h.accepted) vc = h.virtual_control_l1;
+  }
+  // Out of iterations (or radius) with defects that did not vanish and a
+  // linearised problem that still needs virtual control: say so, with the
+  // evidence, rather than a bare iteration limit.
+  const bool exhausted =
+      (status == Status::kNotRun || status == Status::kTrustRegionCollapsed) &&
+      options.stall_iterations > 0 &&
+      res.iterations >= options.stall_iterations &&
+      vc > options.infeasible_defect;
+  if (robust && maxdef_bar > options.infeasible_defect &&
+      (status == Status::kInfeasible || exhausted)) {
+    std::ostringstream os;
+    os << "infeasible: the virtual control could not be driven to zero in "
+       << res.iterations
+       << " iterations: the returned iterate has max scaled defect "
+       << maxdef_bar << " (dynamics " << last_dyn << ", path " << last_path
+       << "; tolerance " << options.defect_tolerance
+       << "), last accepted virtual control l1 " << vc
+       << "; the constraints (e.g. the required time of arrival) cannot all "
+          "be met";
+    status = Status::kInfeasible;
+    message = os.str();
   }
   if (status == Status::kNotRun) {
     status = Status::kMaxIterations;

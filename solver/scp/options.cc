@@ -57,6 +57,21 @@ std::string Options::Validate(int num_phases) const {
   if (!(proximal_weight >= 0)) {
     return bad("proximal_weight", proximal_weight, ">= 0");
   }
+  if (!(endgame_defect >= 0)) {
+    return bad("endgame_defect", endgame_defect, ">= 0");
+  }
+  if (!(endgame_safety > 0 && endgame_safety <= 1)) {
+    return bad("endgame_safety", endgame_safety, "in (0, 1]");
+  }
+  if (!(infeasible_defect > defect_tolerance)) {
+    return bad("infeasible_defect", infeasible_defect, "> defect_tolerance");
+  }
+  if (stall_iterations < 0) {
+    return bad("stall_iterations", stall_iterations, ">= 0");
+  }
+  if (!(stall_tolerance >= 0)) {
+    return bad("stall_tolerance", stall_tolerance, ">= 0");
+  }
   if (!(cost_scale >= 0)) return bad("cost_scale", cost_scale, ">= 0");
   return conic.Validate();
 }

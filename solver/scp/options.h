@@ -40,16 +40,33 @@ struct Options {
   double merit_tolerance = 1e-7;
   double rho0 = 0.0;    // below: reject the step and shrink
   double rho1 = 0.25;   // below: accept and shrink
-  double rho2 = 0.7;    // above: accept and grow
+  double rho2 = 0.9;    // above: accept and grow
   double shrink = 0.5;  // radius multipliers
   double grow = 2.0;
   double min_radius_factor = 1e-4;  // below: give up (trust region collapsed)
   double max_radius_factor = 1.0;   // never larger than the baseline box
+  // Endgame: after an accepted step whose candidate has a max scaled defect
+  // in (defect_tolerance, endgame_defect], the radius is capped so that the
+  // step's second-order defect, modelled as c r^2 from this step, is
+  // endgame_safety * defect_tolerance. endgame_defect = 0 disables it.
+  double endgame_defect = 1e-5;
+  double endgame_safety = 0.25;
   // Proximal term w * sum (xhat - xhat_bar)^2 over the scaled states of all
   // nodes (robust mode): damps drift along nearly flat cost directions,
   // which otherwise leaves wiggles that bulge through state bounds between
   // nodes. Not part of the acceptance test's model decrease.
   double proximal_weight = 1e-3;
+  // Infeasibility (robust mode): the run ends kInfeasible, the virtual
+  // control not driven to zero, when the reference's max scaled defect stays
+  // above infeasible_defect and either it stalls (the reference merit falls
+  // by less than stall_tolerance, relative, over stall_iterations
+  // iterations) or it runs out of iterations or radius after at least
+  // stall_iterations iterations with the last accepted subproblem still
+  // using more than infeasible_defect of virtual control (l1, scaled).
+  // stall_iterations = 0 disables both.
+  double infeasible_defect = 1e-4;
+  int stall_iterations = 10;
+  double stall_tolerance = 1e-3;
 
   // Cost scale of the subproblem objective; 0: |cost of the first reference|.
   double cost_scale = 0.0;

@@ -17,6 +17,11 @@ enum class Status {
   kSubproblemInfeasible,  // a convex subproblem had no solution
   kSubproblemFailed,      // the conic solver failed (numerics, limits)
   kTrustRegionCollapsed,  // robust mode: radius below its minimum
+  // Robust mode: the virtual control (dynamics defect / path violation)
+  // could not be driven to zero; the problem as posed (e.g. the required
+  // time of arrival) is most likely infeasible. The last iterate is
+  // returned; the message gives the residual defect.
+  kInfeasible,
   kCancelled,
   kDeadline,
   kInvalidInput,
@@ -24,6 +29,10 @@ enum class Status {
 
 std::string_view ToString(Status status);
 inline bool IsConverged(Status s) { return s == Status::kConverged; }
+// The problem itself (not the solver) is judged infeasible.
+inline bool IsInfeasible(Status s) {
+  return s == Status::kInfeasible || s == Status::kSubproblemInfeasible;
+}
 // A trajectory (possibly not converged) is available.
 inline bool HasIterate(Status s) {
   return s != Status::kNotRun && s != Status::kInvalidInput;
@@ -38,6 +47,8 @@ struct IterationRecord {
   double virtual_control_l1 = 0.0;
   // Max scaled |nonlinear defect| (and path-row violation) at the candidate.
   double max_defect = 0.0;
+  double max_dynamics_defect = 0.0;  // the defect rows alone
+  double max_path_violation = 0.0;   // the transcription's path rows alone
   // Step sup |z^k - z^(k-1)| per state (max over phases) and per duration.
   Eigen::VectorXd step_state;
   Eigen::VectorXd step_duration;

@@ -1,5 +1,6 @@
 #include "solver/transcription/first_order_hold.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace vertiplan::transcription {
@@ -38,6 +39,16 @@ FirstOrderHold::FirstOrderHold(const ocp::MultiPhaseProblem& problem,
     iv_.emplace_back(n, blank);
     path_offset_.push_back(num_path_rows_);
     if (opt_.ctcs) num_path_rows_ += n - 1;
+    std::vector<double> margin(n, 0.0);
+    const double sigma = problem.phases[p].duration.guess;
+    for (int i = 1; i < n && sigma > 0.0; ++i) {
+      const double t = sigma * (mesh.tau[p][i] - mesh.tau[p][i - 1]);
+      if (t > 0.0) {
+        margin[i] =
+            opt_.ctcs_margin_fraction * std::sqrt(opt_.ctcs_epsilon / t);
+      }
+    }
+    margin_.push_back(std::move(margin));
     const int ny = na + na * nx + 2 * na * nu + na;
     Work w;
     for (auto* v : {&w.y, &w.k1, &w.k2, &w.k3, &w.k4, &w.tmp}) {
@@ -75,8 +86,8 @@ void FirstOrderHold::Rhs(int p, double sigma, double lam,
     const int s0 = layout_.state(p, 0);
     for (int j = 0; j < nx; ++j) {
       const double sc = scale_[s0 + j];
-      const double hi = (y[j] - ph.state_upper[j]) / sc;
-      const double lo = (ph.state_lower[j] - y[j]) / sc;
+      const double hi = (y[j] - ph.state_upper[j]) / sc + w.margin;
+      const double lo = (ph.state_lower[j] - y[j]) / sc + w.margin;
       if (std::isfinite(hi) && hi > 0.0) {
         v += hi * hi;
         w.A(nx, j) += 2.0 * hi / sc;
@@ -120,6 +131,7 @@ void FirstOrderHold::Propagate(int p, const Eigen::VectorXd& z, int i,
   const ocp::ConstVectorRef um = z.segment(layout_.control(p, i - 1), nu);
   const ocp::ConstVectorRef up = z.segment(layout_.control(p, i), nu);
   const int ny = full ? static_cast<int>(w.y.size()) : na;
+  w.margin = margin_[p][i];
   w.y.setZero();
   w.y.head(nx) = z.segment(layout_.state(p, i - 1), nx);
   if (full) {
@@ -208,7 +220,9 @@ void FirstOrderHold::EmitLinearizedPathRows(
     const Eigen::VectorXd& zbar, int row_offset, EntrySink& sink,
     Eigen::Ref<Eigen::VectorXd> rhs) const {
   if (!opt_.ctcs) return;
-  const double k = opt_.ctcs_row_scale;
+  const bool root = opt_.ctcs_root;
+  const double k = root ? opt_.ctcs_root_row_scale : opt_.ctcs_row_scale;
+  const double eps = root ? std::sqrt(opt_.ctcs_epsilon) : opt_.ctcs_epsilon;
   for (int p = 0; p < layout_.num_phases(); ++p) {
     const int nx = layout_.nx(p), nu = layout_.nu(p);
     const int ds = layout_.duration(p);
@@ -217,20 +231,25 @@ void FirstOrderHold::EmitLinearizedPathRows(
       const int xm = layout_.state(p, i - 1);
       const int um = layout_.control(p, i - 1), up = layout_.control(p, i);
       const int row = row_offset + path_row(p, i);
-      // k (v + dv (z - zbar) - eps) <= 0, all sensitivities kept (the
-      // pattern is fixed: zeros are emitted as such).
-      double b = k * (opt_.ctcs_epsilon - d.F[nx] + d.S[nx] * zbar[ds]);
+      // k (w + dw (z - zbar) - eps) <= 0 with w = v or sqrt(v), all
+      // sensitivities kept (the pattern is fixed: zeros are emitted as such).
+      // d sqrt(v) = dv / (2 sqrt(v)) stays bounded as v -> 0 (dv is linear
+      // in the violation); at v = 0 exactly dv = 0 too.
+      const double v = std::max(d.F[nx], 0.0);
+      const double w = root ? std::sqrt(v) : v;
+      const double g = root ? (w > 0.0 ? k / (2.0 * w) : 0.0) : k;
+      double b = k * (eps - w) + g * d.S[nx] * zbar[ds];
       for (int c = 0; c < nx; ++c) {
-        sink.Add(row, xm + c, k * d.Phi(nx, c));
-        b += k * d.Phi(nx, c) * zbar[xm + c];
+        sink.Add(row, xm + c, g * d.Phi(nx, c));
+        b += g * d.Phi(nx, c) * zbar[xm + c];
       }
       for (int c = 0; c < nu; ++c) {
-        sink.Add(row, um + c, k * d.Bm(nx, c));
-        b += k * d.Bm(nx, c) * zbar[um + c];
-        sink.Add(row, up + c, k * d.Bp(nx, c));
-        b += k * d.Bp(nx, c) * zbar[up + c];
+        sink.Add(row, um + c, g * d.Bm(nx, c));
+        b += g * d.Bm(nx, c) * zbar[um + c];
+        sink.Add(row, up + c, g * d.Bp(nx, c));
+        b += g * d.Bp(nx, c) * zbar[up + c];
       }
-      sink.Add(row, ds, k * d.S[nx]);
+      sink.Add(row, ds, g * d.S[nx]);
       rhs[row - row_offset] = b;
     }
   }
@@ -257,7 +276,12 @@ void FirstOrderHold::PathRows(const Eigen::VectorXd& z,
     Work& w = work_[p];
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, false, w);
-      g[path_row(p, i)] = opt_.ctcs_row_scale * (w.y[nx] - opt_.ctcs_epsilon);
+      const double v = w.y[nx];
+      g[path_row(p, i)] =
+          opt_.ctcs_root
+              ? opt_.ctcs_root_row_scale *
+                    (std::sqrt(std::max(v, 0.0)) - std::sqrt(opt_.ctcs_epsilon))
+              : opt_.ctcs_row_scale * (v - opt_.ctcs_epsilon);
     }
   }
 }

@@ -25,6 +25,19 @@ struct FirstOrderHoldOptions {
   bool ctcs = true;
   double ctcs_epsilon = 1e-12;  // s (violations scaled by the state scale)
   double ctcs_row_scale = 1e4;  // path rows are row_scale * (v - epsilon)
+  // Rows on sqrt(v) instead: row_scale_root * (sqrt(v) - sqrt(epsilon)).
+  // v is quadratic in the violation, so its linearisation has a double root
+  // and the SCP loop removes a violation only by a constant factor per
+  // iteration; sqrt(v) (an L2 norm of the violation) is first order in it
+  // and its linearisation removes it at once.
+  bool ctcs_root = true;
+  double ctcs_root_row_scale = 1.0;
+  // v counts max(0, g + m_i)^2: states within m_i (scaled) of a bound
+  // already contribute, so a plan that rides a bound (the cruise at z_max)
+  // gives the rows a gradient instead of none. m_i = margin_fraction *
+  // sqrt(epsilon / T_i), T_i the interval's duration at the phase's duration
+  // guess, so that riding a bound stays feasible (v = fraction^2 epsilon).
+  double ctcs_margin_fraction = 0.5;
 };
 
 class FirstOrderHold final : public Transcription {
@@ -55,6 +68,7 @@ class FirstOrderHold final : public Transcription {
   struct Work {
     Eigen::VectorXd y, k1, k2, k3, k4, tmp, f, u;
     Eigen::MatrixXd A, B;
+    double margin = 0.0;  // of the interval being propagated
   };
   // Augmented right-hand side (x, Phi, Bm, Bp, S) at fraction lam of the
   // interval; variational part only when full.
@@ -71,6 +85,7 @@ class FirstOrderHold final : public Transcription {
   int substeps_;
   int num_path_rows_ = 0;
   std::vector<int> path_offset_;
+  std::vector<std::vector<double>> margin_;  // per phase, per interval
   std::vector<std::vector<Interval>> iv_;
   std::vector<Eigen::MatrixXi> pattern_Phi_, pattern_Bu_;
   mutable std::vector<Work> work_;

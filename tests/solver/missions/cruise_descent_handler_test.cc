@@ -102,6 +102,27 @@ TEST(CruiseDescentHandler, SolvesCertifiesAndReportsProgress) {
   EXPECT_TRUE(r.report["timings_s"].contains("conic_solve"));
 }
 
+// An arrival time the vehicle cannot meet (see scp_missions_test): the
+// response is no_solution with the engine's infeasibility evidence, and still
+// carries the last iterate and a (failed) certificate.
+TEST(CruiseDescentHandler, UnflyableMissionIsNoSolutionWithTheEvidence) {
+  CruiseDescentHandler h;
+  const PlanResponse r = h.Solve(
+      Decoded(Request(
+          {{"initial_state",
+            {{"x_m", 0}, {"z_m", 525}, {"vx_mps", 14.42}, {"vz_mps", 0}}},
+           {"tod", {{"x_m", 20000}, {"z_m", 525}}},
+           {"limits", {{"z_max_m", 525}}},
+           {"vehicle", {{"mass_kg", 231.12}}}})),
+      {});
+  EXPECT_EQ(r.status, PlanStatus::kNoSolution) << r.message;
+  EXPECT_EQ(r.report["scp_status"], "infeasible");
+  EXPECT_NE(r.message.find("infeasible"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("virtual control"), std::string::npos);
+  EXPECT_EQ(r.trajectory["phases"].size(), 2u);
+  EXPECT_EQ(r.certificate["passed"], false);
+}
+
 TEST(CruiseDescentHandler, CancelledSolveSaysSo) {
   CruiseDescentHandler h;
   SolveControl c;

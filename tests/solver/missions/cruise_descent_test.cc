@@ -81,10 +81,42 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217686517e9, 33},
-        Reference{1, Convexification::kRelaxed, 4.217686460e9, 33},
-        Reference{2, Convexification::kQuadratic, 4.198305467e9, 31},
-        Reference{2, Convexification::kRelaxed, 4.198305517e9, 31}));
+        Reference{1, Convexification::kQuadratic, 4.217216838e9, 16},
+        Reference{1, Convexification::kRelaxed, 4.217216504e9, 16},
+        Reference{2, Convexification::kQuadratic, 4.198324777e9, 16},
+        Reference{2, Convexification::kRelaxed, 4.198324777e9, 16}));
+
+// A mission the vehicle cannot fly: 4 % lighter, so at the 6 deg pitch limit
+// its sustainable cruise speed (sqrt(tan(6 deg) m g / (rho C_D S_x / 2)),
+// 13.58 m/s) is below the mean cruise speed the 1500 s arrival needs (the
+// nominal plan cruises 20 km in about 1457 s, 13.7 m/s). The robust
+// mode says infeasible, with the residual defect as evidence, instead of a
+// bare iteration limit.
+TEST(CruiseDescent, UnflyableArrivalTimeIsReportedInfeasible) {
+  CruiseDescentSpec spec = Spec(1, Convexification::kQuadratic);
+  spec.initial_state[1] = spec.tod_z_m = spec.z_max_m = 525.0;
+  spec.initial_state[2] *= 1.043;
+  spec.vehicle.mass_kg *= 0.963;
+  const double w = spec.vehicle.mass_kg * spec.vehicle.gravity_mps2;
+  const double k = 0.5 * spec.vehicle.air_density_kgpm3 *
+                   spec.vehicle.drag_coefficient * spec.vehicle.front_area_m2;
+  const double v_cruise = std::sqrt(std::tan(6.0 * M_PI / 180.0) * w / k);
+  EXPECT_LT(v_cruise, spec.tod_x_m / 1457.0);
+  const CruiseDescentOutcome out = SolveCruiseDescent(spec, {});
+  EXPECT_EQ(out.scp.status, scp::Status::kInfeasible) << out.scp.message;
+  EXPECT_TRUE(scp::IsInfeasible(out.scp.status));
+  EXPECT_NE(out.scp.message.find("virtual control"), std::string::npos);
+  EXPECT_GT(out.scp.max_defect, 1e-4);
+  // The last iterate comes back (the evidence), and it does not fly.
+  ASSERT_TRUE(scp::HasIterate(out.scp.status));
+  EXPECT_FALSE(out.certified);
+  // The same request with the nominal mass converges and is certified.
+  spec.vehicle.mass_kg /= 0.963;
+  spec.initial_state[2] /= 1.043;
+  const CruiseDescentOutcome ok = SolveCruiseDescent(spec, {});
+  EXPECT_EQ(ok.scp.status, scp::Status::kConverged) << ok.scp.message;
+  EXPECT_TRUE(ok.certified) << ok.certificate.message;
+}
 
 // The paper's method as published (fixed box, trapezoid, test (65)): the
 // iterates settle into a two-cycle with dz pinned at delta_z = 5 m, and the

@@ -92,6 +92,16 @@ TEST(Scp, InvalidOptionsAreReportedNotThrown) {
   const Result r = Solve(tr, VectorXd::Ones(tr.num_variables()), o);
   EXPECT_EQ(r.status, Status::kInvalidInput);
   EXPECT_NE(r.message.find("shrink"), std::string::npos) << r.message;
+  Options o3 = LooseOptions(Mode::kRobust);
+  o3.endgame_safety = 0.0;
+  const Result r3 = Solve(tr, VectorXd::Ones(tr.num_variables()), o3);
+  EXPECT_EQ(r3.status, Status::kInvalidInput);
+  EXPECT_NE(r3.message.find("endgame_safety"), std::string::npos);
+  o3 = LooseOptions(Mode::kRobust);
+  o3.infeasible_defect = o3.defect_tolerance;
+  EXPECT_NE(Solve(tr, VectorXd::Ones(tr.num_variables()), o3)
+                .message.find("infeasible_defect"),
+            std::string::npos);
   const Result r2 = Solve(tr, VectorXd::Ones(3), LooseOptions(Mode::kPaper));
   EXPECT_EQ(r2.status, Status::kInvalidInput);
   EXPECT_FALSE(HasIterate(r2.status));

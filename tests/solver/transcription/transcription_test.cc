@@ -215,13 +215,17 @@ TEST(FirstOrderHold, DefectJacobianMatchesFiniteDifferences) {
       missions::Convexification::kRelaxed);
 }
 
-TEST(FirstOrderHold, PathRowsDetectBetweenNodeViolationsAndHaveExactGradients) {
+// Both row forms: on v (squared violation) and on sqrt(v) (the default).
+class PathRows : public ::testing::TestWithParam<bool> {};
+
+TEST_P(PathRows, DetectBetweenNodeViolationsAndHaveExactGradients) {
   auto spec = missions::CruiseDescentSpec::Scenario1();
   spec.cruise_segments = 4;
   spec.descent_segments = 4;
   const auto setup = missions::BuildCruiseDescent(spec);
   FirstOrderHoldOptions fo;
   fo.ctcs_row_scale = 1.0;
+  fo.ctcs_root = GetParam();
   FirstOrderHold tr(setup.problem, setup.mesh, fo);
   ASSERT_EQ(tr.num_path_rows(), 8);
   VectorXd z = tr.FromTrajectory(setup.guess);
@@ -255,6 +259,39 @@ TEST(FirstOrderHold, PathRowsDetectBetweenNodeViolationsAndHaveExactGradients) {
     EXPECT_NEAR(sink.J(0, c), fd, 1e-5 * std::max(1.0, std::abs(fd)))
         << "column " << c;
   }
+}
+
+INSTANTIATE_TEST_SUITE_P(SquaredAndRoot, PathRows, ::testing::Bool());
+
+// The sqrt form is first order in the violation: doubling a violation
+// doubles the row (plus epsilon), where the squared form quadruples it.
+TEST(FirstOrderHold, RootPathRowIsFirstOrderInTheViolation) {
+  auto spec = missions::CruiseDescentSpec::Scenario1();
+  spec.cruise_segments = 4;
+  spec.descent_segments = 4;
+  const auto setup = missions::BuildCruiseDescent(spec);
+  FirstOrderHoldOptions fo;
+  fo.ctcs_margin_fraction = 0.0;
+  FirstOrderHold root(setup.problem, setup.mesh, fo);
+  fo.ctcs_root = false;
+  fo.ctcs_row_scale = 1.0;
+  FirstOrderHold squared(setup.problem, setup.mesh, fo);
+  const auto& lay = root.layout();
+  VectorXd g(root.num_path_rows());
+  auto row0 = [&](const FirstOrderHold& tr, double vz) {
+    VectorXd z = tr.FromTrajectory(setup.guess);
+    z[lay.state(0, 0) + 3] = vz;  // climbs out of z_max, back by the node
+    tr.PathRows(z, g);
+    return g[0];
+  };
+  const double e = std::sqrt(fo.ctcs_epsilon);
+  const double r1 = row0(root, 0.01) + e, r2 = row0(root, 0.02) + e;
+  EXPECT_GT(r1, 10.0 * e);
+  EXPECT_NEAR(r2 / r1, 2.0, 0.05);
+  const double s1 = row0(squared, 0.01) + fo.ctcs_epsilon;
+  const double s2 = row0(squared, 0.02) + fo.ctcs_epsilon;
+  EXPECT_NEAR(s2 / s1, 4.0, 0.2);
+  EXPECT_NEAR(s1, r1 * r1, 1e-3 * s1);
 }
 
 TEST(Transcription, TrajectoryRoundTripAndTimes) {
