@@ -2,6 +2,8 @@
 // size, Monte Carlo robustness, stopping tolerance) over the SCP engine.
 // Tables go to stdout as Markdown; --json FILE also writes the raw rows.
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -44,6 +47,7 @@ struct MonteCarlo {
   int runs = 300;
   std::vector<double> spreads{0.05, 0.10};
   unsigned seed = 1;
+  int threads = 0;  // 0: all cores
 };
 
 CruiseDescentSpec BaseSpec(const Common& c) {
@@ -179,48 +183,74 @@ int RunTolerance(const Sweep& a, int repeats) {
 // raised to it when needed.
 int RunMonteCarlo(const MonteCarlo& a) {
   json all = json::array();
+  const int threads =
+      a.threads > 0
+          ? a.threads
+          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::cout << "## Monte Carlo, scenario " << a.c.scenario << ", "
             << a.c.convexification << " convexification, " << a.runs
-            << " runs per spread, seed " << a.seed << "\n\n"
-            << "| spread | mode | converged | certified | iterations "
-               "min/median/p90/max | time s median/p90/max |\n"
-            << "|---|---|---|---|---|---|\n";
+            << " runs per spread, seed " << a.seed << ", " << threads
+            << " threads\n\n"
+            << "| spread | mode | converged | certified | infeasible | other "
+               "| iterations min/median/p90/max (converged) | time s "
+               "median/p90/max (converged) |\n"
+            << "|---|---|---|---|---|---|---|---|\n";
   for (double spread : a.spreads) {
     for (scp::Mode m : Modes(a.c)) {
+      // Draws first (the same sequence whatever the thread count).
       std::mt19937 rng(a.seed);
       std::uniform_real_distribution<double> U(1.0 - spread, 1.0 + spread);
-      int conv = 0, cert = 0;
+      std::vector<std::array<double, 3>> f(a.runs);
+      for (auto& x : f) x = {U(rng), U(rng), U(rng)};
+      std::vector<CruiseDescentOutcome> outs(a.runs);
+      std::vector<double> secs(a.runs, 0.0);
+      std::atomic<int> next{0};
+      auto work = [&] {
+        for (int k = next++; k < a.runs; k = next++) {
+          CruiseDescentSpec s = BaseSpec(a.c);
+          s.initial_state[1] *= f[k][0];
+          s.tod_z_m = s.initial_state[1];
+          s.z_max_m = std::max(s.z_max_m, s.initial_state[1]);
+          s.initial_state[2] *= f[k][1];
+          s.vehicle.mass_kg *= f[k][2];
+          CruiseDescentSolveOptions o;
+          o.mode = m;
+          o.max_iterations = a.c.max_iterations;
+          outs[k] = Timed(s, o, &secs[k]);
+          outs[k].scp.history.clear();  // keep memory flat over many runs
+        }
+      };
+      std::vector<std::thread> pool;
+      for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+      work();
+      for (auto& t : pool) t.join();
+      int conv = 0, cert = 0, infeasible = 0, other = 0;
       std::vector<double> its, ts;
       json rows = json::array();
       for (int k = 0; k < a.runs; ++k) {
-        CruiseDescentSpec s = BaseSpec(a.c);
-        const double fz = U(rng), fv = U(rng), fm = U(rng);
-        s.initial_state[1] *= fz;
-        s.tod_z_m = s.initial_state[1];
-        s.z_max_m = std::max(s.z_max_m, s.initial_state[1]);
-        s.initial_state[2] *= fv;
-        s.vehicle.mass_kg *= fm;
-        CruiseDescentSolveOptions o;
-        o.mode = m;
-        o.max_iterations = a.c.max_iterations;
-        double secs = 0.0;
-        const auto out = Timed(s, o, &secs);
+        const CruiseDescentOutcome& out = outs[k];
         const bool c = out.scp.status == scp::Status::kConverged;
         conv += c;
         cert += c && out.certified;
         if (c) {
           its.push_back(out.scp.iterations);
-          ts.push_back(secs);
+          ts.push_back(secs[k]);
+        } else if (scp::IsInfeasible(out.scp.status)) {
+          ++infeasible;
+        } else {
+          ++other;
         }
-        json r = Row(out, secs);
-        r["altitude_factor"] = fz;
-        r["speed_factor"] = fv;
-        r["mass_factor"] = fm;
+        json r = Row(out, secs[k]);
+        r["altitude_factor"] = f[k][0];
+        r["speed_factor"] = f[k][1];
+        r["mass_factor"] = f[k][2];
+        r["max_defect"] = out.scp.max_defect;
         rows.push_back(r);
       }
       std::ostringstream line;
       line << "| +-" << spread * 100 << "% | " << scp::ToString(m) << " | "
-           << conv << "/" << a.runs << " | " << cert << "/" << a.runs << " | ";
+           << conv << "/" << a.runs << " | " << cert << "/" << a.runs << " | "
+           << infeasible << " | " << other << " | ";
       if (its.empty()) {
         line << "- | - |";
       } else {
@@ -278,6 +308,8 @@ void RegisterStudyCommand(CLI::App& app, CommandRegistry& registry) {
       ->check(CLI::Range(1, 100000));
   mc->add_option("--spreads", mca->spreads, "relative spreads, e.g. 0.05 0.1");
   mc->add_option("--seed", mca->seed, "random seed");
+  mc->add_option("--threads", mca->threads, "worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
   registry.Add(mc, [mca] { return RunMonteCarlo(*mca); });
 
   auto* tol =
