@@ -12,6 +12,7 @@
 #include "solver/missions/cruise_descent_solve.h"
 #include "solver/scp/subproblem.h"
 #include "solver/transcription/first_order_hold.h"
+#include "solver/verify/certificate.h"
 
 namespace {
 
@@ -29,11 +30,13 @@ void Run(benchmark::State& state, int scenario, Convexification conv,
   opt.mode = mode;
   if (mode == vertiplan::scp::Mode::kPaper) opt.max_iterations = 30;
   double assemble = 0, setup = 0, solve = 0, eval = 0, scp_total = 0;
-  int iterations = 0;
+  int iterations = 0, ipm = 0;
   bool ok = true;
   for (auto _ : state) {
     const auto out = SolveCruiseDescent(spec, opt);
     const auto& t = out.scp.timings;
+    ipm = 0;
+    for (const auto& h : out.scp.history) ipm += h.subproblem_iterations;
     assemble += t.linearize_assemble_s;
     setup += t.conic_setup_s;
     solve += t.conic_solve_s;
@@ -44,6 +47,7 @@ void Run(benchmark::State& state, int scenario, Convexification conv,
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["scp_iterations"] = iterations;
+  state.counters["conic_ipm_iterations"] = ipm;
   state.counters["linearize_assemble_ms"] = 1e3 * assemble / n;
   state.counters["conic_setup_update_ms"] = 1e3 * setup / n;
   state.counters["conic_solve_ms"] = 1e3 * solve / n;
@@ -70,6 +74,44 @@ void BM_Scenario1QuadraticPaper30(benchmark::State& s) {
   Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kPaper);
 }
 
+// Baseline in the same run: scenario 1, Problem 5, robust, with the
+// previous defaults (bound rows on the squared violation without margin,
+// grow on rho >= 0.7, no endgame radius), build + SCP + verification.
+void BM_Scenario1QuadraticPreviousDefaults(benchmark::State& state) {
+  const auto setup = vertiplan::missions::BuildCruiseDescent(
+      CruiseDescentSpec::Scenario1());
+  vertiplan::transcription::FirstOrderHoldOptions fo;
+  fo.ctcs_root = false;
+  fo.ctcs_margin_fraction = 0.0;
+  vertiplan::scp::Options o;
+  o.trust_region_state = setup.trust_region_state;
+  o.trust_region_duration = setup.trust_region_duration;
+  o.tolerance_state = setup.tolerance_state;
+  o.tolerance_duration = setup.tolerance_duration;
+  o.rho2 = 0.7;
+  o.endgame_defect = 0.0;
+  int iterations = 0;
+  bool ok = true;
+  double solve = 0.0;
+  for (auto _ : state) {
+    const auto s = vertiplan::missions::BuildCruiseDescent(
+        CruiseDescentSpec::Scenario1());
+    vertiplan::transcription::FirstOrderHold tr(s.problem, s.mesh, fo);
+    const auto r = vertiplan::scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+    const auto c = vertiplan::verify::Verify(s.problem, r.trajectory, {});
+    iterations = r.iterations;
+    solve += r.timings.conic_solve_s;
+    ok = ok && r.status == vertiplan::scp::Status::kConverged && c.passed;
+  }
+  state.counters["scp_iterations"] = iterations;
+  state.counters["conic_solve_ms"] =
+      1e3 * solve / static_cast<double>(state.iterations());
+  if (!ok) state.SkipWithError("previous defaults: not converged/certified");
+}
+
+BENCHMARK(BM_Scenario1QuadraticPreviousDefaults)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario1Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scenario1Relaxed)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scenario2Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -158,15 +158,19 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     Eval e;
     e.cost = tr.Cost(z);
     tr.Defects(z, defects);
-    const Eigen::ArrayXd sd =
-        (defects.array() * sub.defect_row_scale().array()).abs();
-    e.l1 = sd.sum();
-    e.max_dyn = sd.size() ? sd.maxCoeff() : 0.0;
+    const Eigen::VectorXd& ds = sub.defect_row_scale();
+    for (Eigen::Index i = 0; i < defects.size(); ++i) {
+      const double d = std::abs(defects[i] * ds[i]);
+      e.l1 += d;
+      e.max_dyn = std::max(e.max_dyn, d);
+    }
     if (path_rows.size()) {
       tr.PathRows(z, path_rows);
-      const Eigen::ArrayXd pv = path_rows.array().max(0.0);
-      e.l1 += pv.sum();
-      e.max_path = pv.maxCoeff();
+      for (Eigen::Index i = 0; i < path_rows.size(); ++i) {
+        const double v = std::max(path_rows[i], 0.0);
+        e.l1 += v;
+        e.max_path = std::max(e.max_path, v);
+      }
     }
     res.timings.evaluate_s += Seconds(t0, Clock::now());
     return e;
