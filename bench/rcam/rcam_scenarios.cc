@@ -2,7 +2,11 @@
 // none), the continuous-time case (54) with and without the integral
 // constraints, the two cylinders, the crosswinds (55). Prints iterations,
 // cost, median solve time over `repeats` solves (one thread), the time by
-// stage, and the certificate. `rcam_scenarios [repeats]`.
+// stage, and the certificate. `rcam_scenarios [repeats] [filter] [history]`:
+// only cases whose name contains `filter`; `history` prints every
+// iteration of the last solve.
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,8 +19,19 @@
 using namespace vertiplan;
 using missions::AlignmentMode;
 
+// CPU time of this thread: on a shared machine the wall time of a solve
+// includes the time other processes held the core.
+static double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) +
+         1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  const std::string filter = argc > 2 ? argv[2] : "";
+  const bool history = argc > 3 && std::string(argv[3]) == "history";
   struct Row {
     std::string name, scenario;
     AlignmentMode mode;
@@ -38,31 +53,39 @@ int main(int argc, char** argv) {
       {"(55) wind +5 E", "wind+", AlignmentMode::kTwoPhase, -1},
       {"(55) wind -5 E", "wind-", AlignmentMode::kTwoPhase, -1},
   };
-  std::printf("%-18s %-15s %5s %9s %9s %8s %8s %8s  %-5s %9s %9s %9s %9s  %s\n",
-              "case", "status", "iter", "cost", "median_s", "disc_s", "conic_s",
-              "ratio", "cert", "defect_m", "roll_dns", "align_dns", "obst_dns",
-              "certificate");
+  std::printf(
+      "%-18s %-15s %5s %9s %9s %9s %8s %8s %8s  %-5s %9s %9s %9s %9s  %s\n",
+      "case", "status", "iter", "cost", "median_s", "cpu_s", "disc_s",
+      "conic_s", "ratio", "cert", "defect_m", "roll_dns", "align_dns",
+      "obst_dns", "certificate");
   double base = 0.0;
   for (const Row& row : rows) {
+    if (row.name.find(filter) == std::string::npos) continue;
     missions::RunwayLandingSpec spec;
     missions::PaperScenario(row.scenario, &spec);
     spec.alignment = row.mode;
     if (row.ct >= 0) spec.continuous_time = row.ct == 1;
-    std::vector<double> t;
+    std::vector<double> t, cpu;
     missions::RunwayLandingResult r;
     for (int i = 0; i < repeats; ++i) {
+      const double c0 = ThreadCpuSeconds();
       r = missions::SolveRunwayLanding(spec);
+      cpu.push_back(ThreadCpuSeconds() - c0);
       t.push_back(r.ptr.timings.total_s);
     }
     std::sort(t.begin(), t.end());
+    std::sort(cpu.begin(), cpu.end());
     const double med = t[t.size() / 2];
+    const double med_cpu = cpu[cpu.size() / 2];
     if (base == 0.0) base = med;
     const auto& c = r.certificate;
     std::printf(
-        "%-18s %-15s %5d %9.4f %9.3f %8.3f %8.3f %8.2f  %-5s %9.3f %9.4f %9.2f "
+        "%-18s %-15s %5d %9.4f %9.3f %9.3f %8.3f %8.3f %8.2f  %-5s %9.3f %9.4f "
+        "%9.2f "
         "%9.4f  %s\n",
         row.name.c_str(), std::string(scp::ToString(r.ptr.status)).c_str(),
-        r.ptr.iterations, r.ptr.objective, med, r.ptr.timings.discretize_s,
+        r.ptr.iterations, r.ptr.objective, med, med_cpu,
+        r.ptr.timings.discretize_s,
         r.ptr.timings.conic_solve_s + r.ptr.timings.conic_setup_s, med / base,
         c.passed ? "pass" : "FAIL", c.max_interval_defect_position_m,
         std::max(c.max_roll_excess_rad, c.max_pitch_excess_rad),
@@ -70,6 +93,15 @@ int main(int argc, char** argv) {
         std::isfinite(c.min_obstacle_clearance) ? c.min_obstacle_clearance
                                                 : 0.0,
         c.message.c_str());
+    if (!history) continue;
+    for (const scp::PtrIteration& h : r.ptr.history) {
+      std::printf(
+          "  it %3d  J %9.4f  J_vc %9.2e  J_tr %9.2e  defect %9.2e  %s (%d)\n",
+          h.iteration, h.objective, h.virtual_control, h.trust_region,
+          h.reference_defect,
+          std::string(conic::ToString(h.subproblem_status)).c_str(),
+          h.subproblem_iterations);
+    }
   }
   return 0;
 }

@@ -8,7 +8,11 @@ namespace {
 
 constexpr int kNx = RcamIndex::kNumStates;
 constexpr int kNu = RcamIndex::kNumControls;
-using FixedDer = Eigen::Matrix<double, kNx + kNu, 1>;
+// Positions do not enter the dynamics (constant wind, constant density), so
+// they carry no derivative direction: 10 state + 4 control directions.
+constexpr int kNpos = 3;
+constexpr int kNdir = kNx - kNpos + kNu;
+using FixedDer = Eigen::Matrix<double, kNdir, 1>;
 using FixedAd = Eigen::AutoDiffScalar<FixedDer>;
 
 std::string Check(const char* field, double v, bool ok, const char* rule) {
@@ -79,17 +83,19 @@ void Rcam::Linearize(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                      ocp::MatrixRef B) const {
   Eigen::Matrix<FixedAd, kNx, 1> xa, out;
   Eigen::Matrix<FixedAd, kNu, 1> ua;
-  for (int i = 0; i < kNx; ++i) {
-    xa[i] = FixedAd(x[i], FixedDer::Unit(i));
+  for (int i = 0; i < kNpos; ++i) xa[i] = FixedAd(x[i], FixedDer::Zero());
+  for (int i = kNpos; i < kNx; ++i) {
+    xa[i] = FixedAd(x[i], FixedDer::Unit(i - kNpos));
   }
   for (int i = 0; i < kNu; ++i) {
-    ua[i] = FixedAd(u[i], FixedDer::Unit(kNx + i));
+    ua[i] = FixedAd(u[i], FixedDer::Unit(kNx - kNpos + i));
   }
   Dynamics<FixedAd>(xa, ua, p, out);
   for (int r = 0; r < kNx; ++r) {
     f[r] = out[r].value();
     const FixedDer& d = out[r].derivatives();
-    A.row(r) = d.head<kNx>().transpose();
+    A.row(r).head<kNpos>().setZero();
+    A.row(r).tail<kNx - kNpos>() = d.head<kNx - kNpos>().transpose();
     B.row(r) = d.tail<kNu>().transpose();
   }
 }

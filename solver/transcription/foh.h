@@ -1,7 +1,9 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "solver/ocp/dynamics_model.h"
 
@@ -50,6 +52,16 @@ struct FohInterval {
   Eigen::VectorXd y_end;  // integral of max(h, 0)^2 along the reference
 };
 
+// Which storage the propagation kernel uses. kAuto: fixed-size Eigen
+// matrices when (nx, nu) is a compiled-in size (13, 4: RCAM), otherwise
+// dynamic; kDynamic: always dynamic (the generic path, kept as the
+// benchmark's baseline and for any model size).
+enum class FohStorage { kAuto, kDynamic };
+
+namespace detail {
+class FohKernel;
+}  // namespace detail
+
 // Exact (up to the integrator) FOH discretisation of xdot = f(x, u, p) on a
 // subinterval of length s in normalised time tau in [0, 1] (time-interval
 // dilation, eqs. 28-29): u(tau) = (1 - tau) u_k + tau u_k+1,
@@ -57,19 +69,26 @@ struct FohInterval {
 //   dPhi/dtau = s A Phi,  dBm/dtau = s (A Bm + B (1 - tau)),
 //   dBp/dtau = s (A Bp + B tau),  dz/dtau = s A z + f
 // are integrated together with the state by classical Runge-Kutta with a
-// fixed number of substeps. Workspaces are sized at construction; Discretize
-// and Propagate do not allocate. One object per thread.
+// fixed number of substeps. Columns of A that the model's Jacobian pattern
+// declares zero (RCAM: the positions) are skipped in the products.
+// Workspaces are sized at construction; Discretize and Propagate do not
+// allocate once *out / *x_end are sized. One object per thread.
 class FohDiscretizer {
  public:
   FohDiscretizer(const ocp::DynamicsModel& model, Eigen::VectorXd parameters,
-                 int substeps,
-                 const ContinuousConstraint* continuous = nullptr);
+                 int substeps, const ContinuousConstraint* continuous = nullptr,
+                 FohStorage storage = FohStorage::kAuto);
+  ~FohDiscretizer();
+  FohDiscretizer(FohDiscretizer&&) noexcept;
+  FohDiscretizer& operator=(FohDiscretizer&&) noexcept;
 
   int nx() const { return nx_; }
   int nu() const { return nu_; }
   int nh() const { return nh_; }
   int substeps() const { return substeps_; }
   void set_substeps(int n) { substeps_ = n < 1 ? 1 : n; }
+  // True when the fixed-size kernel is in use.
+  bool fixed_size() const { return fixed_; }
 
   // Sizes *out on first use; later calls reuse its storage.
   void Discretize(const Eigen::VectorXd& xk, const Eigen::VectorXd& uk,
@@ -81,21 +100,9 @@ class FohDiscretizer {
                  Eigen::VectorXd* y_end = nullptr);
 
  private:
-  void Rhs(double tau, double s, const Eigen::MatrixXd& Z,
-           const Eigen::MatrixXd& Y, bool variational, Eigen::MatrixXd& dZ,
-           Eigen::MatrixXd& dY);
-
-  const ocp::DynamicsModel* model_;
-  Eigen::VectorXd params_;
-  int substeps_;
-  const ContinuousConstraint* ct_;
-  int nx_, nu_, nh_, cols_;
-  const Eigen::VectorXd* uk_ = nullptr;
-  const Eigen::VectorXd* uk1_ = nullptr;
-  // Z = [x | Phi | Bm | Bp | z], Y = [y | Yx | Ym | Yp | Yz].
-  Eigen::MatrixXd Z_, Zs_, K_, Kacc_, Y_, Ys_, KY_, KYacc_;
-  Eigen::VectorXd u_, f_, h_, q_;
-  Eigen::MatrixXd Am_, Bm_, H_, G_;
+  int nx_, nu_, nh_, substeps_;
+  bool fixed_ = false;
+  std::unique_ptr<detail::FohKernel> kernel_;
 };
 
 }  // namespace vertiplan::transcription

@@ -16,26 +16,36 @@ using Eigen::VectorXd;
 using I = models::RcamIndex;
 constexpr double kDeg = M_PI / 180.0;
 
-// xdot = F x + G u (a damped oscillator pair driven by two inputs).
+// xdot = F x + G u (default: a damped oscillator pair driven by two
+// inputs). The Jacobian pattern is F's and G's nonzeros, so structurally
+// zero columns of F take the kernel's skipped-column path.
 class LinearModel final : public ocp::ModelBase<LinearModel> {
  public:
   LinearModel() : F_(3, 3), G_(3, 2) {
     F_ << 0.0, 1.0, 0.0, -4.0, -0.3, 0.5, 0.2, 0.0, -1.0;
     G_ << 0.0, 0.0, 1.0, 0.0, 0.3, 2.0;
   }
+  LinearModel(MatrixXd F, MatrixXd G) : F_(std::move(F)), G_(std::move(G)) {}
   std::string_view name() const override { return "linear"; }
-  int num_states() const override { return 3; }
-  int num_controls() const override { return 2; }
+  int num_states() const override { return static_cast<int>(F_.rows()); }
+  int num_controls() const override { return static_cast<int>(G_.cols()); }
   std::vector<std::string> state_names() const override {
-    return {"a", "b", "c"};
+    return std::vector<std::string>(F_.rows(), "x");
   }
-  std::vector<std::string> control_names() const override { return {"u", "v"}; }
+  std::vector<std::string> control_names() const override {
+    return std::vector<std::string>(G_.cols(), "u");
+  }
+  void JacobianPattern(Eigen::Ref<Eigen::MatrixXi> A,
+                       Eigen::Ref<Eigen::MatrixXi> B) const override {
+    A = (F_.array() != 0.0).cast<int>();
+    B = (G_.array() != 0.0).cast<int>();
+  }
   template <class S, class X, class U, class P, class O>
   void Dynamics(const X& x, const U& u, const P&, O& xdot) const {
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < F_.rows(); ++i) {
       S acc = S(0.0);
-      for (int j = 0; j < 3; ++j) acc += F_(i, j) * x[j];
-      for (int j = 0; j < 2; ++j) acc += G_(i, j) * u[j];
+      for (int j = 0; j < F_.cols(); ++j) acc += F_(i, j) * x[j];
+      for (int j = 0; j < G_.cols(); ++j) acc += G_(i, j) * u[j];
       xdot[i] = acc;
     }
   }
@@ -46,15 +56,49 @@ class LinearModel final : public ocp::ModelBase<LinearModel> {
 // [[F s, G s, 0], [0, 0, I], [0, 0, 0]] acting on (x, u_k, u_k+1 - u_k).
 void ExactFoh(const LinearModel& m, double s, MatrixXd* A, MatrixXd* Bm,
               MatrixXd* Bp) {
-  MatrixXd M = MatrixXd::Zero(7, 7);
-  M.block(0, 0, 3, 3) = m.F_ * s;
-  M.block(0, 3, 3, 2) = m.G_ * s;
-  M.block(3, 5, 2, 2).setIdentity();
+  const int n = static_cast<int>(m.F_.rows()),
+            k = static_cast<int>(m.G_.cols());
+  MatrixXd M = MatrixXd::Zero(n + 2 * k, n + 2 * k);
+  M.block(0, 0, n, n) = m.F_ * s;
+  M.block(0, n, n, k) = m.G_ * s;
+  M.block(n, n + k, k, k).setIdentity();
   const MatrixXd E = M.exp();
-  *A = E.block(0, 0, 3, 3);
-  const MatrixXd g1 = E.block(0, 3, 3, 2), g2 = E.block(0, 5, 3, 2);
+  *A = E.block(0, 0, n, n);
+  const MatrixXd g1 = E.block(0, n, n, k), g2 = E.block(0, n + k, n, k);
   *Bm = g1 - g2;
   *Bp = g2;
+}
+
+// Two integrator states (structurally zero columns of A, which the kernel
+// does not integrate) in front of the oscillator: still exact.
+TEST(Foh, ExactWithStatesThatDoNotFeedBack) {
+  MatrixXd F = MatrixXd::Zero(5, 5), G = MatrixXd::Zero(5, 2);
+  F.block(2, 2, 3, 3) << 0.0, 1.0, 0.0, -4.0, -0.3, 0.5, 0.2, 0.0, -1.0;
+  F(0, 2) = 1.0;
+  F(1, 3) = 2.0;
+  F(1, 4) = -0.5;
+  G.block(2, 0, 3, 2) << 0.0, 0.0, 1.0, 0.0, 0.3, 2.0;
+  G(0, 1) = 0.1;
+  const LinearModel m(F, G);
+  FohDiscretizer d(m, VectorXd(0), 100);
+  EXPECT_FALSE(d.fixed_size());
+  VectorXd xk(5), uk(2), uk1(2);
+  xk << 3.0, -2.0, 1.0, -0.5, 2.0;
+  uk << 0.3, -1.0;
+  uk1 << -0.7, 0.4;
+  const double s = 1.3;
+  FohInterval out;
+  d.Discretize(xk, uk, uk1, s, &out);
+  MatrixXd A, Bm, Bp;
+  ExactFoh(m, s, &A, &Bm, &Bp);
+  EXPECT_LT((out.A - A).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((out.Bm - Bm).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((out.Bp - Bp).cwiseAbs().maxCoeff(), 1e-7);
+  EXPECT_LT((out.x_end - (A * xk + Bm * uk + Bp * uk1)).cwiseAbs().maxCoeff(),
+            1e-7);
+  // The skipped columns are exactly unit vectors.
+  EXPECT_EQ(out.A.col(0), VectorXd::Unit(5, 0));
+  EXPECT_EQ(out.A.col(1), VectorXd::Unit(5, 1));
 }
 
 TEST(Foh, ExactForALinearSystem) {
@@ -243,6 +287,48 @@ TEST(Foh, ContinuousConstraintIntegralAndItsSensitivity) {
     return (ya[1] - yb[1]) / 2e-5;
   }();
   EXPECT_NEAR(out.zc[1], fds, 1e-4 * std::abs(fds));
+}
+
+// The fixed-size RCAM kernel and the generic dynamic one compute the same
+// thing (same arithmetic up to summation order), with the continuous-time
+// integrals too.
+TEST(Foh, FixedSizeKernelAgreesWithTheDynamicOne) {
+  const models::Rcam m;
+  RcamCase c = Manoeuvre(m);
+  c.x[I::kPhi] = 14.0 * kDeg;
+  c.x[I::kP] = 0.05;
+  c.uk[I::kAileron] = -2.0 * kDeg;
+  c.uk1[I::kAileron] = -2.0 * kDeg;
+  StateBoxConstraint box({I::kPhi, I::kTheta}, Eigen::Vector2d(-15, -15) * kDeg,
+                         Eigen::Vector2d(15, 15) * kDeg);
+  FohDiscretizer fix(m, VectorXd(0), 30, &box, FohStorage::kAuto);
+  FohDiscretizer dyn(m, VectorXd(0), 30, &box, FohStorage::kDynamic);
+  EXPECT_TRUE(fix.fixed_size());
+  EXPECT_FALSE(dyn.fixed_size());
+  FohInterval a, b;
+  fix.Discretize(c.x, c.uk, c.uk1, c.s, &a);
+  dyn.Discretize(c.x, c.uk, c.uk1, c.s, &b);
+  auto rel = [](const auto& p, const auto& q) {
+    return (p - q).cwiseAbs().maxCoeff() /
+           std::max(1.0, q.cwiseAbs().maxCoeff());
+  };
+  EXPECT_LT(rel(a.x_end, b.x_end), 1e-12);
+  EXPECT_LT(rel(a.A, b.A), 1e-12);
+  EXPECT_LT(rel(a.Bm, b.Bm), 1e-12);
+  EXPECT_LT(rel(a.Bp, b.Bp), 1e-12);
+  EXPECT_LT(rel(a.z, b.z), 1e-12);
+  EXPECT_LT(rel(a.w, b.w), 1e-9);
+  ASSERT_EQ(a.y_end.size(), 4);
+  EXPECT_GT(a.y_end[1], 0.0);
+  EXPECT_LT(rel(a.y_end, b.y_end), 1e-12);
+  EXPECT_LT(rel(a.Ac, b.Ac), 1e-12);
+  EXPECT_LT(rel(a.zc, b.zc), 1e-12);
+  VectorXd ea, eb, ya, yb;
+  fix.Propagate(c.x, c.uk, c.uk1, c.s, &ea, &ya);
+  dyn.Propagate(c.x, c.uk, c.uk1, c.s, &eb, &yb);
+  EXPECT_LT(rel(ea, a.x_end), 1e-9);
+  EXPECT_LT(rel(ea, eb), 1e-12);
+  EXPECT_LT(rel(ya, yb), 1e-12);
 }
 
 }  // namespace
