@@ -137,13 +137,15 @@ bool RunwayLandingFromRequest(const json& mission, const json& solver,
           "must be \"two_phase\", \"state_triggered\" or \"none\"");
     }
   }
-  for (const char* key :
-       {"continuous_time", "enter_final_at_trigger_altitude"}) {
+  for (const char* key : {"continuous_time", "enter_final_at_trigger_altitude",
+                          "stc_trigger_gradient"}) {
     if (!mission.contains(key)) continue;
     if (!mission[key].is_boolean()) {
       Err(e, std::string("/mission/") + key, "wrong_type", "must be a boolean");
     } else if (std::string(key) == "continuous_time") {
       s.continuous_time = mission[key].get<bool>();
+    } else if (std::string(key) == "stc_trigger_gradient") {
+      s.stc_trigger_gradient = mission[key].get<bool>();
     } else {
       s.enter_final_at_trigger_altitude = mission[key].get<bool>();
     }
@@ -225,6 +227,9 @@ json RunwayLandingHandler::Describe() const {
         {"wind_ned_mps", "[N,E,D] constant wind"},
         {"alignment", "two_phase (default) | state_triggered | none"},
         {"continuous_time", "bool: roll/pitch limits between nodes"},
+        {"stc_trigger_gradient",
+         "bool, state_triggered only: linearise (20) as (36) (default false: "
+         "the cone itself below h_c)"},
         {"obstacles",
          "[{kind: cylinder, center_m, radius_m} | {kind: ellipsoid, center_m, "
          "semi_axes_m}]"},

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
     std::string name, scenario;
     AlignmentMode mode;
     int ct;  // -1: scenario default, 0 off, 1 on
+    bool stc_gradient = false;
+    double w_vc = 1e2, w_tr = 1.0;
   };
   const std::vector<Row> rows = {
       {"A proposed", "A", AlignmentMode::kTwoPhase, -1},
@@ -47,6 +49,11 @@ int main(int argc, char** argv) {
       {"C proposed", "C", AlignmentMode::kTwoPhase, -1},
       {"C STC", "C", AlignmentMode::kStateTriggered, -1},
       {"C none", "C", AlignmentMode::kNone, -1},
+      {"B STC w_tr 2", "B", AlignmentMode::kStateTriggered, -1, false, 1e2,
+       2.0},
+      {"A STC (36)", "A", AlignmentMode::kStateTriggered, -1, true},
+      {"B STC (36)", "B", AlignmentMode::kStateTriggered, -1, true},
+      {"C STC (36)", "C", AlignmentMode::kStateTriggered, -1, true},
       {"(54) with CC", "ct", AlignmentMode::kTwoPhase, 1},
       {"(54) without CC", "ct", AlignmentMode::kTwoPhase, 0},
       {"A two cylinders", "obstacles", AlignmentMode::kTwoPhase, -1},
@@ -65,6 +72,9 @@ int main(int argc, char** argv) {
     missions::PaperScenario(row.scenario, &spec);
     spec.alignment = row.mode;
     if (row.ct >= 0) spec.continuous_time = row.ct == 1;
+    spec.stc_trigger_gradient = row.stc_gradient;
+    spec.ptr.virtual_control_weight = row.w_vc;
+    spec.ptr.trust_region_weight = row.w_tr;
     std::vector<double> t, cpu;
     missions::RunwayLandingResult r;
     for (int i = 0; i < repeats; ++i) {

@@ -229,7 +229,8 @@ RunwayLandingProblem BuildRunwayLanding(const RunwayLandingSpec& spec) {
   ocp::Phase base = BasePhase(spec, out.model);
   if (spec.alignment == AlignmentMode::kStateTriggered) {
     base.nonconvex_constraints.push_back(
-        std::make_shared<StateTriggeredAlignment>(spec.cone));
+        std::make_shared<StateTriggeredAlignment>(spec.cone,
+                                                  spec.stc_trigger_gradient));
   }
   if (two) {
     ocp::Phase fin = BasePhase(spec, out.model);

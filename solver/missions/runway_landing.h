@@ -61,6 +61,12 @@ struct RunwayLandingSpec {
   AlignmentMode alignment = AlignmentMode::kTwoPhase;
   AlignmentCone cone;
   bool continuous_time = false;  // roll and pitch limits between nodes
+  // State-triggered only. false (default): the cone itself at the nodes
+  // whose reference is below h_c (see StateTriggeredAlignment); C then
+  // converges (47 iterations) where (36) cycles between two iterates for
+  // ever. true: (36) as published, the linearisation of g with the
+  // trigger factor's gradient.
+  bool stc_trigger_gradient = false;
   // Two-phase only. false: (33) as published, the switch node anywhere at
   // or below h_c (minimum time then tends to shrink the final approach);
   // true (default): the final approach starts at h_c exactly, which

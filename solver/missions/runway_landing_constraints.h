@@ -30,9 +30,15 @@ struct AlignmentCone {
 };
 
 // The state-triggered form (20): g = -min(-pD - h_c, 0) c(p) <= 0.
+// trigger_gradient = true linearises g itself, (36). false: below the
+// trigger, the cone c(p) <= 0 itself (g divided by its positive trigger
+// factor, so the linearisation loses the term through which a violated
+// cone is "satisfied" by climbing back above h_c).
 class StateTriggeredAlignment final : public ocp::NonconvexPathConstraint {
  public:
-  explicit StateTriggeredAlignment(const AlignmentCone& cone) : cone_(cone) {}
+  explicit StateTriggeredAlignment(const AlignmentCone& cone,
+                                   bool trigger_gradient = true)
+      : cone_(cone), trigger_gradient_(trigger_gradient) {}
   std::string_view name() const override { return "alignment_stc"; }
   int size() const override { return 4; }
   Eigen::VectorXd lower() const override {
@@ -61,12 +67,19 @@ class StateTriggeredAlignment final : public ocp::NonconvexPathConstraint {
     const S h = S(-x[models::RcamIndex::kPd]) - cone_.trigger_altitude_m;
     // -min(h, 0): positive below the trigger altitude, zero above.
     const bool below = Value(h) < 0.0;
-    for (int i = 0; i < 4; ++i) g[i] = below ? S(-h * c[i]) : S(0.0 * c[i]);
+    for (int i = 0; i < 4; ++i) {
+      if (!below) {
+        g[i] = S(0.0 * c[i]);
+      } else {
+        g[i] = trigger_gradient_ ? S(-h * c[i]) : c[i];
+      }
+    }
   }
   static double Value(double v) { return v; }
   static double Value(const ocp::Ad1& v) { return v.value(); }
   static double Value(const ocp::Ad2& v) { return v.value().value(); }
   AlignmentCone cone_;
+  bool trigger_gradient_;
 };
 
 // Ellipsoidal keep-out zone (21): ||H (p - r)||_2 >= 1; a vertical cylinder

@@ -133,12 +133,15 @@ TEST_F(SmallLanding, ExtrapolatedRunConverges) {
 }
 
 // Without alignment the landing is cheaper (fewer constraints); the
-// state-triggered form also aligns the nodes below h_c.
+// state-triggered form also aligns the nodes below h_c. The paper runs B's
+// STC case with other weights than Table 2's; here w_tr is doubled, as
+// Algorithm 2 would after a first attempt that hit I_max.
 TEST(RunwayLanding, AlignmentFormulationsOnScenarioB) {
   RunwayLandingSpec none = Scenario("B"), stc = Scenario("B"),
                     two = Scenario("B");
   none.alignment = AlignmentMode::kNone;
   stc.alignment = AlignmentMode::kStateTriggered;
+  stc.ptr.trust_region_weight = 2.0;
   const RunwayLandingResult rn = SolveRunwayLanding(none);
   const RunwayLandingResult rs = SolveRunwayLanding(stc);
   const RunwayLandingResult rt = SolveRunwayLanding(two);
@@ -158,6 +161,47 @@ TEST(RunwayLanding, AlignmentFormulationsOnScenarioB) {
   }
   EXPECT_TRUE(rt.certificate.passed) << rt.certificate.message;
   EXPECT_TRUE(rs.certificate.passed) << rs.certificate.message;
+}
+
+bool BelowTriggerNodesInsideCone(const ocp::PhaseTrajectory& pt, double tol) {
+  bool ok = true;
+  for (int k = 0; k < pt.num_nodes(); ++k) {
+    const double h = -pt.x(I::kPd, k), pn = pt.x(I::kPn, k);
+    if (h >= 500.0) continue;
+    const double d = -pn;
+    ok =
+        ok && std::abs(pt.x(I::kPe, k)) <= d * std::tan(2.0 * M_PI / 180) + tol;
+    ok = ok && h <= d * std::tan(5.0 * M_PI / 180) + tol;
+    ok = ok && h >= d * std::tan(3.0 * M_PI / 180) - tol;
+  }
+  return ok;
+}
+
+// Scenario C with the state-triggered alignment: the published
+// linearisation (36) cycles between two iterates (the cone is "satisfied"
+// in the linearisation by climbing back above h_c, and the next reference,
+// above h_c, drops the constraint); imposing the cone itself below h_c
+// converges, every node below h_c inside the cone.
+TEST(RunwayLanding, StateTriggeredAlignmentConvergesOnScenarioC) {
+  RunwayLandingSpec cone = Scenario("C");
+  cone.alignment = AlignmentMode::kStateTriggered;
+  const RunwayLandingResult rc = SolveRunwayLanding(cone);
+  ASSERT_EQ(rc.ptr.status, scp::Status::kConverged) << rc.ptr.message;
+  EXPECT_TRUE(rc.certificate.passed) << rc.certificate.message;
+  EXPECT_TRUE(BelowTriggerNodesInsideCone(rc.ptr.trajectory.phases[0], 1e-2));
+  // Within 6 % of the paper's Table 3 STC cost for C (10.9931), below it.
+  EXPECT_NEAR(rc.ptr.objective, 10.9931, 0.06 * 10.9931);
+  RunwayLandingSpec paper = cone;
+  paper.stc_trigger_gradient = true;
+  paper.ptr.max_iterations = 60;
+  const RunwayLandingResult rp = SolveRunwayLanding(paper);
+  EXPECT_EQ(rp.ptr.status, scp::Status::kMaxIterations);
+  // The cycle: the objective of the last iterations alternates.
+  ASSERT_GE(rp.ptr.history.size(), 4u);
+  const auto& h = rp.ptr.history;
+  const size_t n = h.size();
+  EXPECT_NEAR(h[n - 1].objective, h[n - 3].objective, 1e-2);
+  EXPECT_GT(std::abs(h[n - 1].objective - h[n - 2].objective), 0.1);
 }
 
 // Section IV.B: node-wise roll limits let the roll exceed 15 deg between
