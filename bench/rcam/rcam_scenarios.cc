@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
     int ct;  // -1: scenario default, 0 off, 1 on
     bool stc_gradient = false;
     double w_vc = 1e2, w_tr = 1.0;
+    int enter_final = -1;  // -1: default, 0: (33) as published, 1: at h_c
+    int base_segments = 20, final_segments = 10;
   };
   const std::vector<Row> rows = {
       {"A proposed", "A", AlignmentMode::kTwoPhase, -1},
@@ -49,6 +51,17 @@ int main(int argc, char** argv) {
       {"C proposed", "C", AlignmentMode::kTwoPhase, -1},
       {"C STC", "C", AlignmentMode::kStateTriggered, -1},
       {"C none", "C", AlignmentMode::kNone, -1},
+      {"A proposed (33)", "A", AlignmentMode::kTwoPhase, -1, false, 1e2, 1.0,
+       0},
+      {"B proposed (33)", "B", AlignmentMode::kTwoPhase, -1, false, 1e2, 1.0,
+       0},
+      {"C proposed (33)", "C", AlignmentMode::kTwoPhase, -1, false, 1e2, 1.0,
+       0},
+      {"C proposed 15+15", "C", AlignmentMode::kTwoPhase, -1, false, 1e2, 1.0,
+       -1, 15, 15},
+      {"C proposed 25+10", "C", AlignmentMode::kTwoPhase, -1, false, 1e2, 1.0,
+       -1, 25, 10},
+      {"C proposed w_tr 2", "C", AlignmentMode::kTwoPhase, -1, false, 1e2, 2.0},
       {"B STC w_tr 2", "B", AlignmentMode::kStateTriggered, -1, false, 1e2,
        2.0},
       {"A STC (36)", "A", AlignmentMode::kStateTriggered, -1, true},
@@ -75,6 +88,12 @@ int main(int argc, char** argv) {
     spec.stc_trigger_gradient = row.stc_gradient;
     spec.ptr.virtual_control_weight = row.w_vc;
     spec.ptr.trust_region_weight = row.w_tr;
+    if (row.enter_final >= 0)
+      spec.enter_final_at_trigger_altitude = row.enter_final == 1;
+    if (row.mode == AlignmentMode::kTwoPhase) {
+      spec.base_segments = row.base_segments;
+      spec.final_segments = row.final_segments;
+    }
     std::vector<double> t, cpu;
     missions::RunwayLandingResult r;
     for (int i = 0; i < repeats; ++i) {

@@ -38,130 +38,78 @@ FirstOrderHold::FirstOrderHold(const ocp::MultiPhaseProblem& problem,
     iv_.emplace_back(n, blank);
     path_offset_.push_back(num_path_rows_);
     if (opt_.ctcs) num_path_rows_ += n - 1;
-    const int ny = na + na * nx + 2 * na * nu + na;
     Work w;
-    for (auto* v : {&w.y, &w.k1, &w.k2, &w.k3, &w.k4, &w.tmp}) {
-      *v = Eigen::VectorXd::Zero(ny);
+    if (opt_.ctcs) {
+      // Box-bound violations scaled by the state scale, summed into v.
+      const ocp::Phase& ph = problem.phases[p];
+      std::vector<int> idx;
+      std::vector<double> lo, up, sc;
+      const int s0 = layout_.state(p, 0);
+      for (int j = 0; j < nx; ++j) {
+        if (!std::isfinite(ph.state_lower[j]) &&
+            !std::isfinite(ph.state_upper[j])) {
+          continue;
+        }
+        idx.push_back(j);
+        lo.push_back(ph.state_lower[j]);
+        up.push_back(ph.state_upper[j]);
+        sc.push_back(scale_[s0 + j]);
+      }
+      auto vec = [](const std::vector<double>& v) {
+        return Eigen::VectorXd(
+            Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()));
+      };
+      w.box =
+          std::make_unique<StateBoxConstraint>(idx, vec(lo), vec(up), vec(sc));
     }
-    w.f = Eigen::VectorXd::Zero(na);
-    w.u = Eigen::VectorXd::Zero(nu);
-    w.A = Eigen::MatrixXd::Zero(na, nx);
-    w.B = Eigen::MatrixXd::Zero(na, nu);
+    w.foh = std::make_unique<FohDiscretizer>(*problem.phases[p].model,
+                                             problem.phases[p].parameters,
+                                             substeps_, w.box.get());
+    for (auto* v : {&w.xk, &w.x_end}) *v = Eigen::VectorXd::Zero(nx);
+    for (auto* v : {&w.uk, &w.uk1}) *v = Eigen::VectorXd::Zero(nu);
+    w.y_end = Eigen::VectorXd::Zero(w.foh->nh());
     work_.push_back(std::move(w));
   }
 }
 
-// y = [x_aug (na), Phi (na x nx), Bm (na x nu), Bp (na x nu), S (na)], with
-// x_aug = [x; v] when ctcs. The violation v depends on x only, so its
-// sensitivities follow from the same variational equations with the extra
-// Jacobian row dv'/dx.
-void FirstOrderHold::Rhs(int p, double sigma, double lam,
-                         ocp::ConstVectorRef um, ocp::ConstVectorRef up,
-                         const Eigen::VectorXd& y, Eigen::VectorXd& dy,
-                         bool full, Work& w) const {
-  const ocp::Phase& ph = problem_->phases[p];
-  const int nx = layout_.nx(p), nu = layout_.nu(p), na = nxa(p);
-  w.u = (1.0 - lam) * um + lam * up;
-  if (full) {
-    ph.model->Linearize(y.head(nx), w.u, ph.parameters, w.f.head(nx),
-                        w.A.topRows(nx), w.B.topRows(nx));
-  } else {
-    ph.model->Evaluate(y.head(nx), w.u, ph.parameters, w.f.head(nx));
-  }
-  if (opt_.ctcs) {
-    double v = 0.0;
-    w.A.row(nx).setZero();
-    w.B.row(nx).setZero();
-    const int s0 = layout_.state(p, 0);
-    for (int j = 0; j < nx; ++j) {
-      const double sc = scale_[s0 + j];
-      const double hi = (y[j] - ph.state_upper[j]) / sc;
-      const double lo = (ph.state_lower[j] - y[j]) / sc;
-      if (std::isfinite(hi) && hi > 0.0) {
-        v += hi * hi;
-        w.A(nx, j) += 2.0 * hi / sc;
-      }
-      if (std::isfinite(lo) && lo > 0.0) {
-        v += lo * lo;
-        w.A(nx, j) -= 2.0 * lo / sc;
-      }
-    }
-    w.f[nx] = v;
-  }
-  dy.head(na) = sigma * w.f;
-  if (!full) return;
-  int o = na;
-  Eigen::Map<const Eigen::MatrixXd> Phi(y.data() + o, na, nx);
-  Eigen::Map<Eigen::MatrixXd> dPhi(dy.data() + o, na, nx);
-  // Only the x rows of Phi feed back (v does not enter the dynamics).
-  dPhi.noalias() = sigma * w.A * Phi.topRows(nx);
-  o += na * nx;
-  Eigen::Map<const Eigen::MatrixXd> Bm(y.data() + o, na, nu);
-  Eigen::Map<Eigen::MatrixXd> dBm(dy.data() + o, na, nu);
-  dBm.noalias() = sigma * w.A * Bm.topRows(nx);
-  dBm += (sigma * (1.0 - lam)) * w.B;
-  o += na * nu;
-  Eigen::Map<const Eigen::MatrixXd> Bp(y.data() + o, na, nu);
-  Eigen::Map<Eigen::MatrixXd> dBp(dy.data() + o, na, nu);
-  dBp.noalias() = sigma * w.A * Bp.topRows(nx);
-  dBp += (sigma * lam) * w.B;
-  o += na * nu;
-  Eigen::Map<const Eigen::VectorXd> S(y.data() + o, na);
-  Eigen::Map<Eigen::VectorXd> dS(dy.data() + o, na);
-  dS.noalias() = sigma * w.A * S.head(nx);
-  dS += w.f;
-}
-
 void FirstOrderHold::Propagate(int p, const Eigen::VectorXd& z, int i,
                                bool full, Work& w) const {
-  const int nx = layout_.nx(p), nu = layout_.nu(p), na = nxa(p);
+  const int nx = layout_.nx(p), nu = layout_.nu(p);
   const double sigma = z[layout_.duration(p)];
   const double dtau = mesh_.tau[p][i] - mesh_.tau[p][i - 1];
-  const ocp::ConstVectorRef um = z.segment(layout_.control(p, i - 1), nu);
-  const ocp::ConstVectorRef up = z.segment(layout_.control(p, i), nu);
-  const int ny = full ? static_cast<int>(w.y.size()) : na;
-  w.y.setZero();
-  w.y.head(nx) = z.segment(layout_.state(p, i - 1), nx);
+  w.xk = z.segment(layout_.state(p, i - 1), nx);
+  w.uk = z.segment(layout_.control(p, i - 1), nu);
+  w.uk1 = z.segment(layout_.control(p, i), nu);
   if (full) {
-    Eigen::Map<Eigen::MatrixXd>(w.y.data() + na, na, nx)
-        .topRows(nx)
-        .setIdentity();
-  }
-  const double h = dtau / substeps_;
-  auto seg = [&](Eigen::VectorXd& v) { return v.head(ny); };
-  for (int s = 0; s < substeps_; ++s) {
-    const double l0 = static_cast<double>(s) / substeps_;
-    const double lh = (s + 0.5) / substeps_;
-    const double l1 = static_cast<double>(s + 1) / substeps_;
-    Rhs(p, sigma, l0, um, up, w.y, w.k1, full, w);
-    seg(w.tmp) = seg(w.y) + 0.5 * h * seg(w.k1);
-    Rhs(p, sigma, lh, um, up, w.tmp, w.k2, full, w);
-    seg(w.tmp) = seg(w.y) + 0.5 * h * seg(w.k2);
-    Rhs(p, sigma, lh, um, up, w.tmp, w.k3, full, w);
-    seg(w.tmp) = seg(w.y) + h * seg(w.k3);
-    Rhs(p, sigma, l1, um, up, w.tmp, w.k4, full, w);
-    seg(w.y) +=
-        (h / 6.0) * (seg(w.k1) + 2.0 * seg(w.k2) + 2.0 * seg(w.k3) + seg(w.k4));
+    w.foh->Discretize(w.xk, w.uk, w.uk1, sigma * dtau, &w.out);
+    w.x_end = w.out.x_end;
+    if (opt_.ctcs) w.y_end = w.out.y_end;
+  } else {
+    w.foh->Propagate(w.xk, w.uk, w.uk1, sigma * dtau, &w.x_end, &w.y_end);
   }
 }
 
 void FirstOrderHold::Linearize(const Eigen::VectorXd& z) {
   for (int p = 0; p < layout_.num_phases(); ++p) {
-    const int nx = layout_.nx(p), nu = layout_.nu(p), na = nxa(p);
+    const int nx = layout_.nx(p);
     Work& w = work_[p];
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, true, w);
+      const double dtau = mesh_.tau[p][i] - mesh_.tau[p][i - 1];
+      const FohInterval& o = w.out;
       Interval& d = iv_[p][i];
-      int o = 0;
-      d.F = w.y.segment(o, na);
-      o += na;
-      d.Phi = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, na, nx);
-      o += na * nx;
-      d.Bm = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, na, nu);
-      o += na * nu;
-      d.Bp = Eigen::Map<const Eigen::MatrixXd>(w.y.data() + o, na, nu);
-      o += na * nu;
-      d.S = w.y.segment(o, na);
+      // s = sigma dtau, so dF/dsigma = dtau dF/ds.
+      d.F.head(nx) = o.x_end;
+      d.Phi.topRows(nx) = o.A;
+      d.Bm.topRows(nx) = o.Bm;
+      d.Bp.topRows(nx) = o.Bp;
+      d.S.head(nx) = dtau * o.z;
+      if (!opt_.ctcs) continue;
+      d.F[nx] = o.y_end.sum();
+      d.Phi.row(nx) = o.Ac.colwise().sum();
+      d.Bm.row(nx) = o.Bcm.colwise().sum();
+      d.Bp.row(nx) = o.Bcp.colwise().sum();
+      d.S[nx] = dtau * o.zc.sum();
     }
   }
 }
@@ -244,7 +192,7 @@ void FirstOrderHold::Defects(const Eigen::VectorXd& z,
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, false, w);
       d.segment(defect_row(p, i), nx) =
-          z.segment(layout_.state(p, i), nx) - w.y.head(nx);
+          z.segment(layout_.state(p, i), nx) - w.x_end;
     }
   }
 }
@@ -253,11 +201,11 @@ void FirstOrderHold::PathRows(const Eigen::VectorXd& z,
                               Eigen::Ref<Eigen::VectorXd> g) const {
   if (!opt_.ctcs) return;
   for (int p = 0; p < layout_.num_phases(); ++p) {
-    const int nx = layout_.nx(p);
     Work& w = work_[p];
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, false, w);
-      g[path_row(p, i)] = opt_.ctcs_row_scale * (w.y[nx] - opt_.ctcs_epsilon);
+      g[path_row(p, i)] =
+          opt_.ctcs_row_scale * (w.y_end.sum() - opt_.ctcs_epsilon);
     }
   }
 }

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <vector>
 
+#include "solver/transcription/foh.h"
 #include "solver/transcription/transcription.h"
 
 namespace vertiplan::transcription {
@@ -52,15 +54,16 @@ class FirstOrderHold final : public Transcription {
     Eigen::MatrixXd Phi, Bm, Bp;  // dF/dx_{i-1}, dF/du_{i-1}, dF/du_i
     Eigen::VectorXd S;            // dF/dsigma
   };
+  // The interval kernel is FohDiscretizer (the one the landing missions
+  // use); the violation v is the sum of its constraint integrals.
   struct Work {
-    Eigen::VectorXd y, k1, k2, k3, k4, tmp, f, u;
-    Eigen::MatrixXd A, B;
+    std::unique_ptr<StateBoxConstraint> box;  // scaled state bounds (ctcs)
+    std::unique_ptr<FohDiscretizer> foh;
+    FohInterval out;
+    Eigen::VectorXd xk, uk, uk1, x_end, y_end;
   };
-  // Augmented right-hand side (x, Phi, Bm, Bp, S) at fraction lam of the
-  // interval; variational part only when full.
-  void Rhs(int p, double sigma, double lam, ocp::ConstVectorRef um,
-           ocp::ConstVectorRef up, const Eigen::VectorXd& y,
-           Eigen::VectorXd& dy, bool full, Work& w) const;
+  // Flow of interval i of phase p at z into w.x_end (and w.y_end); with
+  // full, its discretisation into w.out.
   void Propagate(int p, const Eigen::VectorXd& z, int i, bool full,
                  Work& w) const;
 

@@ -8,10 +8,15 @@ namespace vertiplan::transcription {
 
 StateBoxConstraint::StateBoxConstraint(std::vector<int> index,
                                        Eigen::VectorXd lower,
-                                       Eigen::VectorXd upper)
+                                       Eigen::VectorXd upper,
+                                       Eigen::VectorXd scale)
     : index_(std::move(index)),
       lower_(std::move(lower)),
-      upper_(std::move(upper)) {}
+      upper_(std::move(upper)) {
+  inv_scale_ = scale.size() == 0
+                   ? Eigen::VectorXd::Ones(static_cast<int>(index_.size()))
+                   : Eigen::VectorXd(scale.cwiseInverse());
+}
 
 void StateBoxConstraint::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                                   Eigen::Ref<Eigen::VectorXd> h,
@@ -19,10 +24,11 @@ void StateBoxConstraint::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
   H.setZero();
   for (size_t i = 0; i < index_.size(); ++i) {
     const int j = index_[i];
-    h[2 * i] = lower_[i] - x[j];
-    h[2 * i + 1] = x[j] - upper_[i];
-    H(2 * i, j) = -1.0;
-    H(2 * i + 1, j) = 1.0;
+    const double c = inv_scale_[i];
+    h[2 * i] = (lower_[i] - x[j]) * c;
+    h[2 * i + 1] = (x[j] - upper_[i]) * c;
+    H(2 * i, j) = -c;
+    H(2 * i + 1, j) = c;
   }
 }
 

@@ -23,11 +23,13 @@ class ContinuousConstraint {
                         Eigen::Ref<Eigen::MatrixXd> H) const = 0;
 };
 
-// lower_i <= x[index_i] <= upper_i as 2 rows per entry: lower - x, x - upper.
+// lower_i <= x[index_i] <= upper_i as 2 rows per entry: (lower - x) / scale,
+// (x - upper) / scale (scale: all ones when empty). An infinite bound gives
+// a row that never becomes positive.
 class StateBoxConstraint final : public ContinuousConstraint {
  public:
   StateBoxConstraint(std::vector<int> index, Eigen::VectorXd lower,
-                     Eigen::VectorXd upper);
+                     Eigen::VectorXd upper, Eigen::VectorXd scale = {});
   int size() const override { return 2 * static_cast<int>(index_.size()); }
   void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                 Eigen::Ref<Eigen::VectorXd> h,
@@ -35,7 +37,7 @@ class StateBoxConstraint final : public ContinuousConstraint {
 
  private:
   std::vector<int> index_;
-  Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd lower_, upper_, inv_scale_;
 };
 
 // One subinterval's first-order-hold discretisation about a reference
