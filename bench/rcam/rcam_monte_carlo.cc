@@ -16,14 +16,15 @@ int main(int argc, char** argv) {
   const auto rows = RunMonteCarlo(cases, {1.0, 1.2, 1.4, 1.6}, threads);
   std::printf("cases %zu (seed 1, %d threads)\n", cases.size(), threads);
   std::printf(
-      "gamma  success  div  maxit  resolved  certified  mean_cost  mean_iter  "
-      "mean_time_s\n");
+      "gamma  success  first_attempt  div  maxit  resolved  certified  "
+      "mean_cost  mean_iter  mean_time_s\n");
   for (const auto& r : rows) {
-    std::printf("%.1f  %3d (%.2f%%)  %3d  %3d  %d/%d  %d  %.4f  %.2f  %.3f\n",
-                r.gamma, r.success, 100.0 * r.success / r.cases,
-                r.fail_divergence, r.fail_max_iterations, r.resolved_on_retry,
-                r.fail_divergence + r.fail_max_iterations, r.certified,
-                r.mean_cost, r.mean_iterations, r.mean_time_s);
+    std::printf(
+        "%.1f  %3d (%.2f%%)  %3d  %3d  %3d  %d/%d  %d  %.4f  %.2f  %.3f\n",
+        r.gamma, r.success, 100.0 * r.success / r.cases, r.first_attempt,
+        r.fail_divergence, r.fail_max_iterations, r.resolved_on_retry,
+        r.fail_divergence + r.fail_max_iterations, r.certified, r.mean_cost,
+        r.mean_iterations, r.mean_time_s);
   }
   return 0;
 }

@@ -40,6 +40,9 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
   };
   line("Success",
        [&](const missions::StudyRow& r) { return pct(r.success, r.cases); });
+  line("Success on the first attempt", [&](const missions::StudyRow& r) {
+    return pct(r.first_attempt, r.cases);
+  });
   line("Fail by divergence", [&](const missions::StudyRow& r) {
     return pct(r.fail_divergence, r.cases);
   });

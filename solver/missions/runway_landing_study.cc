@@ -113,6 +113,7 @@ std::vector<StudyRow> RunMonteCarlo(const std::vector<StudyCase>& cases,
       const StudyRun& r = runs[i];
       if (r.outcome == StudyOutcome::kSuccess) {
         ++row.success;
+        row.first_attempt += r.attempts == 1 ? 1 : 0;
         row.certified += r.certified ? 1 : 0;
         row.mean_cost += r.cost;
         row.mean_iterations += r.iterations;

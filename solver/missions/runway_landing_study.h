@@ -40,6 +40,7 @@ StudyRun RunAlgorithm2(const RunwayLandingSpec& spec, double w_vc, double w_tr);
 struct StudyRow {
   double gamma = 1.0;
   int cases = 0, success = 0, fail_divergence = 0, fail_max_iterations = 0;
+  int first_attempt = 0;      // successes on Algorithm 2's first attempt
   int resolved_on_retry = 0;  // failures solved again from (10 w_vc, 10 w_tr)
   int certified = 0;
   double mean_cost = 0.0, mean_iterations = 0.0, mean_time_s = 0.0;
