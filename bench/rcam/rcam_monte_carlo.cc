@@ -1,8 +1,9 @@
 // Table 4 of the landing paper: `rcam_monte_carlo [samples_per_origin]
-// [threads]`.
+// [threads] [gamma]` (default: 100, all cores, gammas 1.0 1.2 1.4 1.6).
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
+#include <vector>
 
 #include "solver/missions/runway_landing_study.h"
 
@@ -13,18 +14,25 @@ int main(int argc, char** argv) {
                     ? std::atoi(argv[2])
                     : static_cast<int>(std::thread::hardware_concurrency());
   const auto cases = MonteCarloCases(per, 1);
-  const auto rows = RunMonteCarlo(cases, {1.0, 1.2, 1.4, 1.6}, threads);
+  // One gamma at a time, each row printed when done: a long run that has to
+  // be stopped still leaves its finished columns.
+  std::vector<double> gammas = {1.0, 1.2, 1.4, 1.6};
+  if (argc > 3) gammas = {std::atof(argv[3])};
   std::printf("cases %zu (seed 1, %d threads)\n", cases.size(), threads);
   std::printf(
       "gamma  success  first_attempt  div  maxit  resolved  certified  "
       "mean_cost  mean_iter  mean_time_s\n");
-  for (const auto& r : rows) {
+  std::fflush(stdout);
+  for (double g : gammas) {
+    const auto rows = RunMonteCarlo(cases, {g}, threads);
+    const auto& r = rows.front();
     std::printf(
         "%.1f  %3d (%.2f%%)  %3d  %3d  %3d  %d/%d  %d  %.4f  %.2f  %.3f\n",
         r.gamma, r.success, 100.0 * r.success / r.cases, r.first_attempt,
         r.fail_divergence, r.fail_max_iterations, r.resolved_on_retry,
         r.fail_divergence + r.fail_max_iterations, r.certified, r.mean_cost,
         r.mean_iterations, r.mean_time_s);
+    std::fflush(stdout);
   }
   return 0;
 }
