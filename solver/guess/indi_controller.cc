@@ -51,6 +51,87 @@ std::string NonNegative(const char* f, double v, bool strict) {
   return os.str();
 }
 
+// Weighted least squares with box constraints:
+//   min |Wv (B du - dnu)|^2 + gamma |Wu (du - up)|^2,  lo <= du <= hi,
+// by the active-set method on the stacked problem (Haerkegaard 2002). The
+// secondary term makes the problem strictly convex, so each free-set solve
+// is well posed and the iteration terminates at the unique optimum.
+// Returns false when the iteration limit was reached first.
+template <int M, int N>
+bool WlsAllocate(const Eigen::Matrix<double, M, N>& b,
+                 const Eigen::Matrix<double, M, 1>& dnu,
+                 const Eigen::Matrix<double, M, 1>& wv,
+                 const Eigen::Matrix<double, N, 1>& wu, double gamma,
+                 const Eigen::Matrix<double, N, 1>& up,
+                 const Eigen::Matrix<double, N, 1>& lo,
+                 const Eigen::Matrix<double, N, 1>& hi, int max_iter,
+                 Eigen::Matrix<double, N, 1>* du) {
+  using VecN = Eigen::Matrix<double, N, 1>;
+  Eigen::Matrix<double, M + N, N> a;
+  Eigen::Matrix<double, M + N, 1> d;
+  const double sg = std::sqrt(gamma);
+  a.template topRows<M>() = wv.asDiagonal() * b;
+  a.template bottomRows<N>() = (sg * wu).asDiagonal();
+  d.template head<M>() = wv.cwiseProduct(dnu);
+  d.template tail<N>() = sg * wu.cwiseProduct(up);
+  const Eigen::Matrix<double, N, N> h = a.transpose() * a;
+  VecN x = up.cwiseMax(lo).cwiseMin(hi);
+  // Active set: -1 at the lower bound, +1 at the upper, 0 free.
+  std::array<int, N> w{};
+  for (int i = 0; i < N; ++i) {
+    if (lo[i] >= hi[i] || x[i] <= lo[i]) w[i] = -1;
+    if (lo[i] < hi[i] && x[i] >= hi[i]) w[i] = 1;
+  }
+  for (int it = 0; it < max_iter; ++it) {
+    const VecN g = a.transpose() * (d - a * x);  // -gradient / 2
+    Eigen::Matrix<double, N, N> hf = h;
+    VecN gf = g;
+    for (int i = 0; i < N; ++i) {
+      if (w[i] == 0) continue;
+      hf.row(i).setZero();
+      hf.col(i).setZero();
+      hf(i, i) = 1.0;
+      gf[i] = 0.0;
+    }
+    const VecN p = hf.ldlt().solve(gf);
+    double step = 1.0;
+    int blocking = -1;
+    for (int i = 0; i < N; ++i) {
+      if (w[i] != 0) continue;
+      if (x[i] + p[i] > hi[i] + 1e-12 && p[i] > 0) {
+        const double s = (hi[i] - x[i]) / p[i];
+        if (s < step) step = s, blocking = i;
+      } else if (x[i] + p[i] < lo[i] - 1e-12 && p[i] < 0) {
+        const double s = (lo[i] - x[i]) / p[i];
+        if (s < step) step = s, blocking = i;
+      }
+    }
+    x += std::max(step, 0.0) * p;
+    if (blocking >= 0) {
+      w[blocking] = p[blocking] > 0 ? 1 : -1;
+      x[blocking] = p[blocking] > 0 ? hi[blocking] : lo[blocking];
+      continue;
+    }
+    // Optimal on this set: release the bound whose multiplier has the wrong
+    // sign (the objective decreases moving off it), if any.
+    const VecN gn = a.transpose() * (d - a * x);
+    int release = -1;
+    double worst = 1e-12;
+    for (int i = 0; i < N; ++i) {
+      if (w[i] == 0 || lo[i] >= hi[i]) continue;
+      const double v = w[i] < 0 ? gn[i] : -gn[i];  // > 0: wants to move in
+      if (v > worst) worst = v, release = i;
+    }
+    if (release < 0) {
+      *du = x;
+      return true;
+    }
+    w[release] = 0;
+  }
+  *du = x;
+  return false;
+}
+
 }  // namespace
 
 std::string IndiOptions::Validate() const {
@@ -83,6 +164,18 @@ std::string IndiOptions::Validate() const {
       !s.empty())
     return s;
   if (allocation_passes < 1) return "allocation_passes: must be >= 1";
+  if (wls_max_iterations < 1) return "wls_max_iterations: must be >= 1";
+  for (double w : channel_weight) {
+    if (!(w > 0 && std::isfinite(w))) {
+      return "channel_weight: every weight must be finite and > 0";
+    }
+  }
+  if (auto s = NonNegative("secondary_weight", secondary_weight, true);
+      !s.empty())
+    return s;
+  if (auto s = NonNegative("conversion_tilt_rate", conversion_tilt_rate, true);
+      !s.empty())
+    return s;
   if (auto s = NonNegative("tilt_penalty", tilt_penalty, true); !s.empty())
     return s;
   if (auto s = NonNegative("flap_range_rad", flap_range_rad, true); !s.empty())
@@ -98,7 +191,13 @@ TrimSchedule::TrimSchedule(const models::TiltwingModel& model) {
   using models::TrimMode;
   const double deg = M_PI / 180.0;
   std::array<double, 3> z = {90 * deg, 232.0, 218.0};
-  for (double v : {0.0, 2.0, 5.0, 8.0, 11.0, 15.0, 20.0, 25.0, 30.0}) {
+  // The thrust-borne branch reaches 36 m/s at theta = 0 (tilt 27 deg, high
+  // power); the wing-borne one starts at 38. Between 34 and 36 m/s both
+  // exist (and a path of trims joins them at constant speed, through
+  // differential thrust and elevator), so the conversion prefers the
+  // thrust-borne trims up to 36 and the wing-borne ones from 38.
+  for (double v :
+       {0.0, 2.0, 5.0, 8.0, 11.0, 15.0, 20.0, 25.0, 30.0, 32.0, 34.0, 36.0}) {
     if (v == 2.0) z[0] = 85 * deg;
     const models::TiltwingTrim t =
         models::TrimTiltwing(model, v, TrimMode::kDifferentialThrust, z);
@@ -109,7 +208,7 @@ TrimSchedule::TrimSchedule(const models::TiltwingModel& model) {
   }
   std::vector<std::pair<double, Act>> wing;
   z = {8 * deg, 170.0, 0.0};
-  for (double v : {46.0, 44.0, 42.0, 40.0, 38.0, 36.0}) {
+  for (double v : {46.0, 44.0, 42.0, 40.0, 38.0}) {
     const models::TiltwingTrim t =
         models::TrimTiltwing(model, v, TrimMode::kElevator, z);
     if (!t.converged) continue;
@@ -348,16 +447,37 @@ Act IndiController::Step(const Eigen::VectorXd& x,
     hi[i] = std::min(umax[i], u0[i] + rate[i] * tau_act[i]) - u0[i];
   }
   const Act pref = trim_.At(airspeed);
+  if (cmd.tilt_on_schedule || std::isfinite(cmd.tilt_target_rad)) {
+    // Scheduled tilt: the command that makes the first-order actuator move
+    // at the conversion rate toward the target.
+    const int t = models::kTilt;
+    const double target = std::clamp(
+        cmd.tilt_on_schedule ? pref[t] : cmd.tilt_target_rad, umin[t], umax[t]);
+    const double step =
+        std::clamp(target - u0[t], -opt_.conversion_tilt_rate * tau_act[t],
+                   opt_.conversion_tilt_rate * tau_act[t]);
+    lo[t] = hi[t] = std::clamp(step, lo[t], hi[t]);
+  }
   Eigen::Matrix<double, kNumActuators, 1> n_pull;
   for (int i = 0; i < kNumActuators; ++i) {
     n_pull[i] = opt_.null_space_gain * (pref[i] - u0[i]);
   }
 
-  // Redistributed weighted pseudo-inverse: clip, freeze, re-solve.
   Eigen::Matrix<double, kNumActuators, 1> du =
       Eigen::Matrix<double, 7, 1>::Zero();
   std::array<bool, kNumActuators> fixed{};
-  for (int pass = 0; pass < opt_.allocation_passes; ++pass) {
+  const bool wls =
+      opt_.allocation == IndiOptions::Allocation::kWeightedLeastSquares;
+  if (wls) {
+    Eigen::Matrix<double, 5, 1> wv;
+    for (int i = 0; i < 5; ++i) wv[i] = opt_.channel_weight[i];
+    const Eigen::Matrix<double, kNumActuators, 1> wu =
+        winv.cwiseSqrt().cwiseInverse();
+    WlsAllocate<5, kNumActuators>(b, dnu, wv, wu, opt_.secondary_weight, n_pull,
+                                  lo, hi, opt_.wls_max_iterations, &du);
+  }
+  // Redistributed weighted pseudo-inverse: clip, freeze, re-solve.
+  for (int pass = 0; !wls && pass < opt_.allocation_passes; ++pass) {
     Eigen::Matrix<double, 5, 1> rhs = dnu;
     Eigen::Matrix<double, 5, kNumActuators> bf = b;
     Eigen::Matrix<double, kNumActuators, 1> wf = winv;

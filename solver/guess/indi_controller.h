@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,15 @@ struct PilotCommand {
   double u_c = 0.0, v_c = 0.0, w_c = 0.0;  // m/s
   double yaw_rate = 0.0;                   // rad/s
   double theta_rad = 0.0;
+  // Conversion schedule: when finite, the wing tilt is driven toward this
+  // angle at IndiOptions::conversion_tilt_rate instead of being allocated
+  // (the rotors and flaps keep the moments and f_z; f_x, lowest priority,
+  // takes what is left). Used through the stall band, where the allocation's
+  // local model cannot find the way from one trim branch to the other.
+  double tilt_target_rad = std::numeric_limits<double>::quiet_NaN();
+  // Same, toward the level-trim schedule's tilt at the current airspeed
+  // (overrides tilt_target_rad).
+  bool tilt_on_schedule = false;
 };
 
 // Gains and limits of the cascaded INDI (docs/tiltwing.md, "INDI").
@@ -47,6 +57,19 @@ struct IndiOptions {
   double null_space_gain = 0.05;  // per step, toward the trim schedule
   double thrust_margin_n = 10.0;  // rotor floor: T >= T_min + margin
   int allocation_passes = 7;
+  // Allocation: weighted least squares with channel priorities (active set,
+  // Haerkegaard 2002; the spec's alternative to the redistributed pseudo-
+  // inverse). When the actuators cannot meet every channel, the moments
+  // keep priority over f_z, and f_z over f_x, so that a rotor thrust floor
+  // (no deceleration left) or the stall band cost speed tracking first and
+  // attitude last. Weights on [f_x, f_z, pdot, qdot, rdot] (per m/s^2 and
+  // per rad/s^2); actuator secondary weight relative to the primary.
+  enum class Allocation { kWeightedLeastSquares, kRedistributedPseudoInverse };
+  Allocation allocation = Allocation::kWeightedLeastSquares;
+  std::array<double, 5> channel_weight = {1.0, 3.0, 30.0, 30.0, 10.0};
+  double secondary_weight = 1e-4;
+  double conversion_tilt_rate = 6.0 * M_PI / 180.0;  // rad/s
+  int wls_max_iterations = 40;
   // Allocation weights W^-1: rotors by 300 rad/s, tilt by 1.57 rad made
   // tilt_penalty times dearer (the spec suggests 25; with 25 the conversion
   // saturates the elevator and departs), flaps by flap_range_rad.

@@ -13,9 +13,14 @@ namespace m = models;
 namespace {
 
 double Height(const VectorXd& x) { return -x[m::kZ]; }
-constexpr double kMaxClimb = 8.0;
+constexpr double kMaxClimb = 11.0;
 constexpr double kWingBorne = 42.0;
-constexpr double kMaxPitch = 6.0 * M_PI / 180.0;
+constexpr double kMaxPitch = 9.0 * M_PI / 180.0;
+// Re-conversion: held at this airspeed (thrust-borne and wing-borne level
+// trims both exist there) until the wing has tilted past kConvertedTilt.
+constexpr double kConversionSpeed = 36.0;
+constexpr double kConvertedTilt = 22.0 * M_PI / 180.0;
+
 double Airspeed(const VectorXd& x) { return x.segment<3>(m::kU).norm(); }
 
 // Vertical speed in N (down positive).
@@ -144,8 +149,21 @@ PhasePlan TakeoffPhasePlan(int phase, const missions::VtolTakeoffSpec& spec,
       const double u = Airspeed(x);
       const bool wing_borne = u > kWingBorne;
       const double w = wing_borne ? climb : std::min(climb, 5.0);
-      c.w_c = Height(x) < spec.h_climb2_m + 2.0 ? -w : -0.5;
+      // Tapered toward the target height, so that the turn starts without
+      // a sharp push-over (w_b stays inside the envelope).
+      c.w_c =
+          -std::clamp(0.2 * (spec.h_climb2_m + 2.0 - Height(x)) + 0.5, 0.5, w);
       if (wing_borne) c.theta_rad = std::min(std::atan2(-c.w_c, u), kMaxPitch);
+      // Conversion: from the thrust-borne trim at the conversion speed,
+      // tilt down on the schedule to the wing-borne incidence.
+      // Conversion: from the conversion speed on, the tilt follows the
+      // level-trim schedule (thrust-borne, then wing-borne) until the wing
+      // flies; the acceleration is moderated meanwhile so that the tilt,
+      // moved at the conversion rate, keeps up with the airspeed.
+      if (u > kConversionSpeed - 2.0 && !wing_borne) {
+        c.tilt_on_schedule = true;
+        c.u_c = std::min(v4, u + 4.0);
+      }
       // Lateral offset only once wing-borne (the conversion is flown
       // straight).
       if (wing_borne) {
@@ -192,35 +210,49 @@ PhasePlan LandingPhasePlan(int phase, const missions::VtolLandingSpec& spec,
                            const VectorXd& x_start) {
   const missions::VtolProcedureVolume& pv = spec.volume;
   PhasePlan plan;
-  // Fly 10 m above the approach surface; the LDP is where that line meets
-  // h_ldp.
+  // Stay 10 m above the approach surface.
   const double margin = 10.0;
-  const double x_ldp =
-      -(2.0 * pv.d_m + (spec.h_ldp_m - margin - pv.h2_m) / pv.slope);
   if (phase == 0) {
-    // Decelerate on a distance-based profile to just below V_REF at the
-    // LDP; sink toward the surface-following floor, slowly while fast (the
-    // clean wing cannot shed speed on a steep glide with the rotors at
-    // their thrust floor).
-    const double a_dec = 0.8;
+    // Steep approach (a tilt-wing cannot shed speed and height together in
+    // wing-borne flight: the clean wing at the rotor thrust floor
+    // decelerates at about 0.7 m/s^2 level, less when descending):
+    // 1. wing-borne deceleration to the conversion speed, level;
+    // 2. conversion held at that speed until the wing has tilted up (the
+    //    trim schedule then prefers the high-power thrust-borne trim);
+    // 3. thrust-borne deceleration on a distance profile to a point short
+    //    of the pad, descending once slow, at up to the sink limit, to the
+    //    LDP height above the approach surface.
+    const double x_hold = -0.5 * pv.HalfLengthX(spec.h_ldp_m) - pv.d_m;
+    const double v_conv = kConversionSpeed;
+    const double a_dec = 1.0;
+    const double sink_max = std::min(5.0, spec.max_sink_mps + 1.0);
     plan.name = "approach";
     plan.pilot = [=](double, const VectorXd& x) {
       PilotCommand c;
-      const double togo = std::max(0.0, x_ldp - x[m::kX]);
-      const double v_low = spec.v_ref_mps - 2.0;
-      c.u_c = std::min(spec.start_speed_mps,
-                       std::sqrt(v_low * v_low + 2.0 * a_dec * togo));
+      // Signed: an approach that overshoots the hold point flies back.
+      const double togo = x_hold - x[m::kX];
+      const double profile =
+          std::copysign(std::sqrt(2.0 * a_dec * std::abs(togo)), togo);
+      const bool converted = x[m::kActuator0 + m::kTilt] > kConvertedTilt;
+      c.u_c = converted ? std::min(profile, v_conv)
+                        : std::clamp(profile, v_conv, spec.start_speed_mps);
+      if (!converted && Airspeed(x) < v_conv + 1.0) {
+        c.tilt_target_rad = kConvertedTilt + 0.05;
+      }
+      const double v = Airspeed(x);
+      const double h = Height(x);
       const double floor_h =
           std::max(spec.h_ldp_m - 1.0, pv.SurfaceHeight(x[m::kX]) + margin);
-      const double v = Airspeed(x);
-      const double cap = v > 32.0 ? 1.5 : 4.5;
-      c.w_c = std::clamp(0.1 * (Height(x) - floor_h), 0.0, cap);
+      // Descend only when thrust-borne and slow (the wing-borne descent
+      // costs the deceleration); slow down the sink near the floor.
+      const double want = std::clamp(0.25 * (h - floor_h), 0.0, sink_max);
+      c.w_c = converted && v < 22.0 ? want : 0.0;
       return c;
     };
     plan.end = [=](double, const VectorXd& x) {
-      return Height(x) <= spec.h_ldp_m;
+      return Height(x) <= spec.h_ldp_m && Airspeed(x) <= spec.v_ref_mps;
     };
-    plan.max_duration_s = 120.0;
+    plan.max_duration_s = 150.0;
     return plan;
   }
   // Phase 1: decelerate to a hover over the pad above the approach surface,
