@@ -78,8 +78,8 @@ void BM_Scenario1QuadraticPaper30(benchmark::State& s) {
 // previous defaults (bound rows on the squared violation without margin,
 // grow on rho >= 0.7, no endgame radius), build + SCP + verification.
 void BM_Scenario1QuadraticPreviousDefaults(benchmark::State& state) {
-  const auto setup = vertiplan::missions::BuildCruiseDescent(
-      CruiseDescentSpec::Scenario1());
+  const auto setup =
+      vertiplan::missions::BuildCruiseDescent(CruiseDescentSpec::Scenario1());
   vertiplan::transcription::FirstOrderHoldOptions fo;
   fo.ctcs_root = false;
   fo.ctcs_margin_fraction = 0.0;
@@ -94,8 +94,8 @@ void BM_Scenario1QuadraticPreviousDefaults(benchmark::State& state) {
   bool ok = true;
   double solve = 0.0;
   for (auto _ : state) {
-    const auto s = vertiplan::missions::BuildCruiseDescent(
-        CruiseDescentSpec::Scenario1());
+    const auto s =
+        vertiplan::missions::BuildCruiseDescent(CruiseDescentSpec::Scenario1());
     vertiplan::transcription::FirstOrderHold tr(s.problem, s.mesh, fo);
     const auto r = vertiplan::scp::Solve(tr, tr.FromTrajectory(s.guess), o);
     const auto c = vertiplan::verify::Verify(s.problem, r.trajectory, {});
