@@ -2,6 +2,8 @@
 
 #include "api/missions/cruise_descent.h"
 #include "api/missions/runway_landing.h"
+#include "api/missions/vtol_landing.h"
+#include "api/missions/vtol_takeoff.h"
 
 namespace vertiplan::api {
 namespace {
@@ -12,6 +14,8 @@ const std::vector<std::unique_ptr<MissionHandler>>& Handlers() {
     auto* v = new std::vector<std::unique_ptr<MissionHandler>>();
     v->push_back(std::make_unique<CruiseDescentHandler>());
     v->push_back(std::make_unique<RunwayLandingHandler>());
+    v->push_back(std::make_unique<VtolTakeoffHandler>());
+    v->push_back(std::make_unique<VtolLandingHandler>());
     return v;
   }();
   return *handlers;

@@ -5,6 +5,30 @@
 #include "solver/nlp/ocp_adapter.h"
 
 namespace vertiplan::nlp {
+namespace {
+
+// a(e) + b(e): a phase's linear Mayer term plus an extra endpoint cost.
+class SumEndpoint final : public transcription::EndpointFunction {
+ public:
+  SumEndpoint(std::shared_ptr<const transcription::EndpointFunction> a,
+              std::shared_ptr<const transcription::EndpointFunction> b)
+      : a_(std::move(a)), b_(std::move(b)) {}
+  int num_states() const override { return a_->num_states(); }
+  double Evaluate(const Eigen::VectorXd& e) const override {
+    return a_->Evaluate(e) + b_->Evaluate(e);
+  }
+  ocp::Ad1 Evaluate(const ocp::Ad1Vector& e) const override {
+    return a_->Evaluate(e) + b_->Evaluate(e);
+  }
+  ocp::Ad2 Evaluate(const ocp::Ad2Vector& e) const override {
+    return a_->Evaluate(e) + b_->Evaluate(e);
+  }
+
+ private:
+  std::shared_ptr<const transcription::EndpointFunction> a_, b_;
+};
+
+}  // namespace
 
 std::string OcpSolveOptions::Validate(int num_phases) const {
   if (std::string m = settings.Validate(); !m.empty()) return "settings." + m;
@@ -17,6 +41,10 @@ std::string OcpSolveOptions::Validate(int num_phases) const {
     for (int n : initial_intervals) {
       if (n < 1) return "initial_intervals: every entry must be >= 1";
     }
+  }
+  if (!endpoint_costs.empty() &&
+      static_cast<int>(endpoint_costs.size()) != num_phases) {
+    return "endpoint_costs: empty or one entry per phase";
   }
   return "";
 }
@@ -37,6 +65,18 @@ OcpSolveResult SolveOcp(const ocp::MultiPhaseProblem& problem,
     transcription::CollocationProblem cp;
     if (std::string m = ToCollocationProblem(problem, cp); !m.empty()) {
       return fail(Status::kInvalidInput, m);
+    }
+    for (size_t p = 0; p < options.endpoint_costs.size(); ++p) {
+      const auto& extra = options.endpoint_costs[p];
+      if (!extra) continue;
+      auto& ph = cp.phases[p];
+      if (extra->num_states() != ph.num_states()) {
+        return fail(Status::kInvalidInput,
+                    "options.endpoint_costs[" + std::to_string(p) +
+                        "]: num_states must equal the phase's");
+      }
+      ph.mayer =
+          ph.mayer ? std::make_shared<SumEndpoint>(ph.mayer, extra) : extra;
     }
     if (std::string m = guess.Validate(problem); !m.empty()) {
       return fail(Status::kInvalidInput, "guess." + m);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,7 @@
 #include "solver/nlp/settings.h"
 #include "solver/ocp/multi_phase_problem.h"
 #include "solver/ocp/trajectory.h"
+#include "solver/transcription/collocation_functions.h"
 #include "solver/verify/certificate.h"
 
 namespace vertiplan::nlp {
@@ -20,6 +22,11 @@ struct OcpSolveOptions {
   std::vector<int> initial_intervals;  // per phase; empty: 10 each
   bool near_solution = false;          // the guess is close to a solution
   verify::VerifyOptions verify;
+  // Empty, or one entry per phase (null: none): smooth endpoint terms
+  // phi([x0; xf; duration]) added to that phase's cost, beyond what
+  // ocp::MayerCost (linear) can express, e.g. soft end conditions.
+  std::vector<std::shared_ptr<const transcription::EndpointFunction>>
+      endpoint_costs;
 
   std::string Validate(int num_phases) const;
 };

@@ -24,6 +24,10 @@ struct Settings {
       "adaptive";  // [mu_strategy] "monotone" or "adaptive"
   bool user_scaling =
       true;  // [nlp_scaling_method user-scaling] from the problem's scales
+  // [hessian_approximation] false: "limited-memory" (L-BFGS; no second
+  // derivatives are evaluated; for models whose nested-AD Hessian is the
+  // dominant cost).
+  bool exact_hessian = true;
   double warm_mu_init =
       1e-4;             // [mu_init] for starts near a solution (InitialGuess)
   int print_level = 0;  // [print_level] 0 is silent; the banner is always off

@@ -112,7 +112,8 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
   o.SetNumericValue("max_cpu_time", settings.max_cpu_seconds);
   o.SetStringValue("linear_solver", settings.linear_solver);
   o.SetStringValue("mu_strategy", settings.mu_strategy);
-  o.SetStringValue("hessian_approximation", "exact");
+  o.SetStringValue("hessian_approximation",
+                   settings.exact_hessian ? "exact" : "limited-memory");
   o.SetStringValue("nlp_scaling_method",
                    settings.user_scaling ? "user-scaling" : "none");
   if (warm) {

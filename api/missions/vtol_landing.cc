@@ -1,0 +1,140 @@
+#include "api/missions/vtol_landing.h"
+
+#include <cmath>
+#include <exception>
+
+#include "api/missions/vtol_params.h"
+
+namespace vertiplan::api {
+namespace {
+using nlohmann::json;
+constexpr double kDeg = M_PI / 180.0;
+
+const char* kFields[] = {"kind",    "start_m",   "start_speed_mps",
+                         "h_ldp_m", "v_ref_mps", "max_sink_mps",
+                         "volume",  "guess"};
+}  // namespace
+
+bool VtolLandingFromRequest(const json& mission, const json& solver,
+                            missions::VtolLandingSpec* spec,
+                            missions::VtolGuessKind* guess,
+                            missions::VtolSolveOptions* options,
+                            ValidationErrors* e) {
+  const size_t before = e->size();
+  if (!mission.is_object()) {
+    e->push_back({"/mission", "wrong_type", "must be an object"});
+    return false;
+  }
+  for (auto it = mission.begin(); it != mission.end(); ++it) {
+    bool known = false;
+    for (const char* f : kFields) known = known || it.key() == f;
+    if (!known) {
+      e->push_back({"/mission/" + it.key(), "unknown_field",
+                    "unknown vtol_landing parameter (GET /v1/missions lists "
+                    "them)"});
+    }
+  }
+  missions::VtolLandingSpec s;
+  const std::string p = "/mission";
+  VtolVec3(mission, "start_m", p, &s.start_n, e);
+  VtolNumber(mission, "start_speed_mps", p, 20.0, 60.0, 1.0, &s.start_speed_mps,
+             e);
+  VtolNumber(mission, "h_ldp_m", p, 10.0, 500.0, 1.0, &s.h_ldp_m, e);
+  VtolNumber(mission, "v_ref_mps", p, 1.0, 40.0, 1.0, &s.v_ref_mps, e);
+  VtolNumber(mission, "max_sink_mps", p, 0.5, 10.0, 1.0, &s.max_sink_mps, e);
+  VtolVolumeFromJson(mission, &s.volume, e);
+  *guess = missions::VtolGuessKind::kFlown;
+  VtolGuessFromJson(mission, guess, e);
+  *options = missions::VtolSolveOptions{};
+  VtolSolverFromJson(solver, 2, options, e);
+  if (e->size() == before) {
+    if (const std::string v = s.Validate(); !v.empty()) {
+      // The spec names its own fields; the request's are these.
+      std::string field = v.substr(0, v.find(':'));
+      if (field == "start_n") field = "start_m";
+      if (field.rfind("volume.", 0) == 0) field[6] = '/';
+      e->push_back({"/mission/" + field, "invalid_value", v});
+    }
+  }
+  *spec = s;
+  return e->size() == before;
+}
+
+json VtolLandingHandler::Describe() const {
+  return {
+      {"kind", "vtol_landing"},
+      {"vehicle", "tiltwing"},
+      {"description",
+       "Tilt-wing eVTOL approach and vertical landing in 2 phases (Table "
+       "8 of seed 001), EASA MOC-2 approach surface and procedure volume, "
+       "minimum electric energy; divide and conquer"},
+      {"parameters",
+       {{"start_m",
+         "[X, Y, Z] N frame, Z down (default [-1000, 0, -200]; "
+         "the approach side is x < 0)"},
+        {"start_speed_mps", "airspeed at the start, wing-borne trim (46)"},
+        {"h_ldp_m", "landing decision point height (50)"},
+        {"v_ref_mps", "landing reference speed at the LDP (20)"},
+        {"max_sink_mps", "sink rate limit in phase 2 (4)"},
+        {"volume", "{d_m 8, h1_m 3, h2_m 30.5, slope 0.125, outer_h_m 152}"},
+        {"guess",
+         "flown (default; the trim-sequence guess while the INDI "
+         "approach departs) | straight_line"},
+        {"solver", VtolSolverDescription()}}}};
+}
+
+void VtolLandingHandler::Validate(const json& request_json,
+                                  ValidationErrors* errors) const {
+  missions::VtolLandingSpec spec;
+  missions::VtolGuessKind guess;
+  missions::VtolSolveOptions options;
+  const json mission = request_json.contains("mission")
+                           ? request_json["mission"]
+                           : json::object();
+  const json solver =
+      request_json.contains("solver") ? request_json["solver"] : json::object();
+  VtolLandingFromRequest(mission, solver, &spec, &guess, &options, errors);
+}
+
+PlanResponse VtolLandingHandler::Solve(const PlanRequest& request,
+                                       const SolveControl& control) const {
+  PlanResponse resp;
+  resp.request_id = request.request_id;
+  try {
+    if (request.solver.method == Method::kScp) {
+      resp.status = PlanStatus::kNotImplemented;
+      resp.message =
+          "vtol_landing: method \"scp\" is not implemented; use \"nlp\" or "
+          "\"auto\"";
+      return resp;
+    }
+    json solver = request.solver.extra.is_object() ? request.solver.extra
+                                                   : json::object();
+    if (request.solver.max_iterations)
+      solver["max_iterations"] = *request.solver.max_iterations;
+    if (request.solver.tolerance)
+      solver["tolerance"] = *request.solver.tolerance;
+    missions::VtolLandingSpec spec;
+    missions::VtolGuessKind guess;
+    missions::VtolSolveOptions options;
+    ValidationErrors errors;
+    if (!VtolLandingFromRequest(request.mission, solver, &spec, &guess,
+                                &options, &errors)) {
+      resp.status = PlanStatus::kInvalidInput;
+      resp.message = errors.front().pointer + ": " + errors.front().message;
+      return resp;
+    }
+    options.cancel = control.should_cancel;
+    options.deadline = control.deadline;
+    resp =
+        VtolResponse(request, missions::SolveVtolLanding(spec, options, guess));
+  } catch (const std::exception& ex) {
+    resp = {};
+    resp.request_id = request.request_id;
+    resp.status = PlanStatus::kInternal;
+    resp.message = std::string("vtol_landing: internal error: ") + ex.what();
+  }
+  return resp;
+}
+
+}  // namespace vertiplan::api

@@ -1,0 +1,103 @@
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "solver/missions/vtol_procedure.h"
+#include "solver/models/tiltwing.h"
+#include "solver/ocp/path_constraint.h"
+#include "solver/ocp/running_cost.h"
+
+namespace vertiplan::missions {
+
+// Which phase-specific rows a VTOL phase carries besides the common ones
+// (load factors of Table 4, Table 6 per propeller and in total, T >= T_min).
+// NaN / false: row absent.
+struct VtolPhaseRows {
+  double airspeed_min_mps = std::numeric_limits<double>::quiet_NaN();
+  double airspeed_max_mps = std::numeric_limits<double>::quiet_NaN();
+  double climb_gradient_min = std::numeric_limits<double>::quiet_NaN();
+  // Upper bound on dZ/dt (N frame, down positive): 0 = "w_c < 0" (climb),
+  // +4 = sink rate at most 4 m/s.
+  double z_rate_max_mps = std::numeric_limits<double>::quiet_NaN();
+  bool surface = false;  // procedure volume / OFV and departure/approach
+                         // surface in (x, h)
+  bool lateral = false;  // procedure volume half-width in (y, h)
+};
+
+// The MOC-2 volume as smooth lower bounds on the height: h >= S(|x|) with
+// S = 0 up to D, h1 at D, h2 at 2D, then the surface slope, capped at its
+// outer edge; likewise h >= S_y(|y|) with h2 at 1.5 D. The corners are
+// rounded by `corner_m` and the curves shifted so that they lie on or
+// above the sharp ones (conservative) within `margin_m`.
+struct VtolVolumeShape {
+  double corner_m = 0.4;
+  double margin_m = 1.2;
+  double step_run_m = 0.3;  // the step 0 -> h1 at D is a ramp of this run
+};
+template <class S>
+S VtolSurfaceFloor(const VtolProcedureVolume& v, const VtolVolumeShape& sh,
+                   const S& x);
+template <class S>
+S VtolLateralFloor(const VtolProcedureVolume& v, const VtolVolumeShape& sh,
+                   const S& y);
+// Same on double, for reports and certificates.
+double VtolSurfaceFloorValue(const VtolProcedureVolume& v, double x);
+double VtolLateralFloorValue(const VtolProcedureVolume& v, double y);
+
+// All path rows of one tilt-wing phase, normalised to O(1):
+// [n_x, n_y, n_z, T_i/100 (8), Q_m,i/Q_max (8), P_i/P_max (8),
+//  sum P_i/P_tot,max, optional rows of VtolPhaseRows].
+class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
+ public:
+  TiltwingPathConstraint(std::shared_ptr<const models::TiltwingModel> model,
+                         const models::TiltwingLimits& limits,
+                         const VtolProcedureVolume& volume,
+                         const VtolPhaseRows& rows);
+  std::string_view name() const override { return "tiltwing_path"; }
+  int size() const override { return size_; }
+  Eigen::VectorXd lower() const override { return lower_; }
+  Eigen::VectorXd upper() const override { return upper_; }
+  void Evaluate(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
+                ocp::ConstVectorRef p, ocp::VectorRef g) const override;
+  void Evaluate(const ocp::Ad1Vector& x, const ocp::Ad1Vector& u,
+                const ocp::Ad1Vector& p, ocp::Ad1Vector& g) const override;
+  void Evaluate(const ocp::Ad2Vector& x, const ocp::Ad2Vector& u,
+                const ocp::Ad2Vector& p, ocp::Ad2Vector& g) const override;
+
+  // Name of row i (for certificates).
+  std::string RowName(int i) const;
+
+ private:
+  template <class S, class X, class U, class G>
+  void Eval(const X& x, const U& u, G& g) const;
+
+  std::shared_ptr<const models::TiltwingModel> model_;
+  models::TiltwingLimits limits_;
+  VtolProcedureVolume volume_;
+  VtolVolumeShape shape_;
+  VtolPhaseRows rows_;
+  int size_ = 0;
+  Eigen::VectorXd lower_, upper_;
+};
+
+// Running cost: the electric power P_el (W), so the phase cost is the
+// electric energy in J.
+class TiltwingElectricPower final : public ocp::RunningCost {
+ public:
+  explicit TiltwingElectricPower(
+      std::shared_ptr<const models::TiltwingModel> model)
+      : model_(std::move(model)) {}
+  double Evaluate(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
+                  ocp::ConstVectorRef p) const override;
+  ocp::Ad1 Evaluate(const ocp::Ad1Vector& x, const ocp::Ad1Vector& u,
+                    const ocp::Ad1Vector& p) const override;
+  ocp::Ad2 Evaluate(const ocp::Ad2Vector& x, const ocp::Ad2Vector& u,
+                    const ocp::Ad2Vector& p) const override;
+
+ private:
+  std::shared_ptr<const models::TiltwingModel> model_;
+};
+
+}  // namespace vertiplan::missions

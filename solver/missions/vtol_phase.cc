@@ -1,0 +1,85 @@
+#include "solver/missions/vtol_phase.h"
+
+#include <cmath>
+#include <limits>
+
+namespace vertiplan::missions {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDeg = M_PI / 180.0;
+}  // namespace
+
+Eigen::VectorXd VtolStateScaleFloor() {
+  Eigen::VectorXd s(models::kNumTiltwingStates);
+  s << 10, 2, 2, 0.2, 0.2, 0.2, 0.1, 0.1, 0.5, 10, 10, 10, 200, 200, 200, 200,
+      0.5, 0.1, 0.1;
+  return s;
+}
+
+Eigen::VectorXd VtolControlScale() {
+  Eigen::VectorXd s(models::kNumActuators);
+  s << 50, 50, 50, 50, 0.3, 0.5, 0.5;
+  return s;
+}
+
+ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
+                         const models::TiltwingLimits& limits,
+                         const VtolProcedureVolume& volume,
+                         const VtolPhaseDefinition& def) {
+  namespace m = models;
+  ocp::Phase ph;
+  ph.name = def.name;
+  ph.model = model;
+  ph.parameters = Eigen::VectorXd(0);
+  ph.duration = def.duration;
+  const int nx = m::kNumTiltwingStates, nu = m::kNumActuators;
+  ph.initial = ocp::BoundaryCondition::Free(nx);
+  ph.final = def.final;
+  ph.state_lower = Eigen::VectorXd::Constant(nx, -kInf);
+  ph.state_upper = Eigen::VectorXd::Constant(nx, kInf);
+  // Table 4.
+  const double rate = 30.0 * kDeg;
+  const double lo[9] = {-10,   -10,        -6,         -rate, -rate,
+                        -rate, -20 * kDeg, -10 * kDeg, -kInf};
+  const double hi[9] = {60,   10,        6,         rate, rate,
+                        rate, 20 * kDeg, 10 * kDeg, kInf};
+  for (int i = 0; i < 9; ++i) {
+    ph.state_lower[i] = lo[i];
+    ph.state_upper[i] = hi[i];
+  }
+  ph.state_lower[m::kZ] = def.z_min_m;
+  ph.state_upper[m::kZ] = 0.0;  // ground
+  // Table 5 positions.
+  for (int g = 0; g < 4; ++g) {
+    ph.state_lower[m::kActuator0 + g] = 0.0;
+    ph.state_upper[m::kActuator0 + g] = limits.omega_max_radps;
+  }
+  ph.state_lower[m::kActuator0 + m::kTilt] = 0.0;
+  ph.state_upper[m::kActuator0 + m::kTilt] = limits.tilt_max_rad;
+  for (int a : {m::kAileron, m::kElevator}) {
+    ph.state_lower[m::kActuator0 + a] = -limits.flap_max_rad;
+    ph.state_upper[m::kActuator0 + a] = limits.flap_max_rad;
+  }
+  // Table 5 rates (the controls).
+  ph.control_lower.resize(nu);
+  ph.control_upper.resize(nu);
+  for (int g = 0; g < 4; ++g) {
+    ph.control_lower[g] = -limits.omega_rate_max;
+    ph.control_upper[g] = limits.omega_rate_max;
+  }
+  ph.control_lower[m::kTilt] = -limits.tilt_rate_max;
+  ph.control_upper[m::kTilt] = limits.tilt_rate_max;
+  for (int a : {m::kAileron, m::kElevator}) {
+    ph.control_lower[a] = -limits.flap_rate_max;
+    ph.control_upper[a] = limits.flap_rate_max;
+  }
+  ph.nonconvex_constraints.push_back(std::make_shared<TiltwingPathConstraint>(
+      model, limits, volume, def.rows));
+  ph.running_cost = std::make_shared<TiltwingElectricPower>(model);
+  ph.state_scale = VtolStateScaleFloor();
+  ph.control_scale = VtolControlScale();
+  ph.duration_scale = std::max(1.0, def.duration.guess);
+  return ph;
+}
+
+}  // namespace vertiplan::missions

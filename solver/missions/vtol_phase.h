@@ -1,0 +1,51 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/missions/vtol_constraints.h"
+#include "solver/missions/vtol_procedure.h"
+#include "solver/models/tiltwing.h"
+#include "solver/ocp/phase.h"
+
+namespace vertiplan::missions {
+
+// A soft end condition: a penalty weight * (violation / scale)^2 on the
+// final value of a state (state >= 0) or of the airspeed |V_b| (state ==
+// kAirspeed), violation = distance to [lower, upper].
+struct VtolEndTarget {
+  static constexpr int kAirspeed = -1;
+  int state = 0;
+  double lower = 0.0, upper = 0.0;
+  double scale = 1.0;
+};
+
+// One tilt-wing phase of a VTOL mission: what the phase needs beyond the
+// common Table 4-6 limits, and its end conditions, both as hard bounds
+// (full problem) and as soft targets (phase solved alone from a flown guess,
+// where the flight may have missed them).
+struct VtolPhaseDefinition {
+  std::string name;
+  VtolPhaseRows rows;
+  ocp::Duration duration;
+  double z_min_m = -1e4;  // lowest admissible Z (highest point), e.g. -41.2
+  ocp::BoundaryCondition final;  // on the 19 states; NaN-free, +-inf free
+  std::vector<VtolEndTarget> end_targets;  // the same end conditions, soft
+};
+
+// The phase with the tilt-wing model, P_el as running cost, Table 4 box
+// bounds (body velocity, rates, attitude), Table 5 actuator positions and
+// rates, Z <= 0 (ground), and the TiltwingPathConstraint rows. Initial
+// condition free; the caller sets it.
+ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
+                         const models::TiltwingLimits& limits,
+                         const VtolProcedureVolume& volume,
+                         const VtolPhaseDefinition& def);
+
+// Characteristic magnitudes per state (floors for the scales taken from a
+// guess) and per control.
+Eigen::VectorXd VtolStateScaleFloor();
+Eigen::VectorXd VtolControlScale();
+
+}  // namespace vertiplan::missions

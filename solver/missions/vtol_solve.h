@@ -1,0 +1,93 @@
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "solver/missions/vtol_certificate.h"
+#include "solver/missions/vtol_mission.h"
+#include "solver/nlp/result.h"
+#include "solver/nlp/status.h"
+#include "solver/ocp/trajectory.h"
+
+namespace vertiplan::missions {
+
+// The paper's divide and conquer: each phase alone from its guess at a
+// loose tolerance (end conditions the guess misses as soft penalties), the
+// phase solutions concatenated as the guess of the full problem, solved at
+// the tight tolerance. Hermite-Simpson on a fixed uniform mesh per phase.
+struct VtolSolveOptions {
+  std::vector<int> intervals;      // per phase; empty: 12 each
+  bool divide_and_conquer = true;  // false: full problem from the guess
+  double phase_tolerance = 1e-3;   // Ipopt tol and constr_viol_tol
+  double full_tolerance = 1e-5;
+  int phase_max_iterations = 400;
+  int full_max_iterations = 800;
+  double penalty_weight = 1e6;  // J per (violation / scale)^2
+  // Exact (nested-AD) Hessian, or L-BFGS: the tilt-wing loads on Ad2 cost
+  // about 100x their Ad1 Jacobian, so L-BFGS is the default.
+  bool exact_hessian = false;
+  int print_level = 0;
+  std::function<bool()> cancel;
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  VtolCertificateOptions certificate;
+
+  std::string Validate(int num_phases) const;
+};
+
+enum class VtolStatus {
+  kSolved,        // full problem solved and certificate passed
+  kNotCertified,  // solved, certificate failed
+  kNotConverged,  // a stage stopped without converging
+  kInvalidInput,
+  kCancelled,
+  kTimeLimit,
+  kFailed,
+};
+const char* ToString(VtolStatus s);
+inline bool IsSolved(VtolStatus s) { return s == VtolStatus::kSolved; }
+inline bool HasTrajectory(VtolStatus s) {
+  return s == VtolStatus::kSolved || s == VtolStatus::kNotCertified ||
+         s == VtolStatus::kNotConverged;
+}
+
+// One NLP solve of the pipeline ("phase 1 alone", ..., "full").
+struct VtolStage {
+  std::string name;
+  nlp::Status status = nlp::Status::kNotRun;
+  int iterations = 0;
+  double objective = 0.0;
+  double end_violation = 0.0;  // soft end conditions, worst violation/scale
+  double seconds = 0.0;
+  int variables = 0, constraints = 0;
+};
+
+struct VtolTimes {
+  double guess_s = 0.0;   // flying / building the guesses (caller's)
+  double phases_s = 0.0;  // all phase-alone solves
+  double full_s = 0.0;
+  double certificate_s = 0.0;
+  double total_s = 0.0;
+};
+
+struct VtolResult {
+  VtolStatus status = VtolStatus::kFailed;
+  std::string message;
+  ocp::Trajectory trajectory;  // Hermite-Simpson, mesh points as nodes
+  std::vector<VtolPhaseStats> phases;
+  VtolCertificate certificate;
+  std::vector<VtolStage> stages;
+  std::vector<nlp::IterationRecord> history;  // of the full solve
+  VtolTimes times;
+  double energy_j = 0.0;
+  double guess_energy_j = 0.0;  // of the guess trajectories, P_el integrated
+};
+
+// Never throws. `guesses`: one per phase (e.g. INDI flights resampled).
+VtolResult SolveVtolMission(const VtolMission& mission,
+                            const std::vector<ocp::PhaseTrajectory>& guesses,
+                            const VtolSolveOptions& options);
+
+}  // namespace vertiplan::missions

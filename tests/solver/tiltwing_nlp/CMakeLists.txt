@@ -1,0 +1,7 @@
+vertiplan_add_gtest(NAME tiltwing_nlp_endpoint_cost_test
+  SOURCES ocp_endpoint_cost_test.cc LIBS vertiplan_solver)
+vertiplan_add_gtest(NAME tiltwing_nlp_problem_test
+  SOURCES vtol_problem_test.cc LIBS vertiplan_solver)
+# Not a test: prints the VTOL optimisation results (docs/tiltwing.md).
+add_executable(tiltwing_vtol_report vtol_report.cc)
+target_link_libraries(tiltwing_vtol_report PRIVATE vertiplan_solver)

@@ -1,0 +1,79 @@
+// Prints the VTOL optimisation of docs/tiltwing.md: stages, per-phase table,
+// certificate, timings.
+//   vtol_report takeoff|landing [straight] [X Y Z]
+// Environment: NINT = intervals per phase (comma list), PRINT = Ipopt print
+// level, EXACT = exact Hessian, NODC = no divide and conquer.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+#include "solver/missions/vtol_landing.h"
+#include "solver/missions/vtol_takeoff.h"
+
+using namespace vertiplan;
+int main(int argc, char** argv) {
+  const bool landing = argc > 1 && std::strcmp(argv[1], "landing") == 0;
+  const bool straight = argc > 2 && std::strcmp(argv[2], "straight") == 0;
+  missions::VtolSolveOptions o;
+  if (const char* s = std::getenv("NINT")) {
+    std::stringstream ss(s);
+    std::string tok;
+    while (std::getline(ss, tok, ','))
+      o.intervals.push_back(std::atoi(tok.c_str()));
+  }
+  if (const char* s = std::getenv("PRINT")) o.print_level = std::atoi(s);
+  if (std::getenv("EXACT")) o.exact_hessian = true;
+  if (std::getenv("NODC")) o.divide_and_conquer = false;
+  const auto kind = straight ? missions::VtolGuessKind::kStraightLine
+                             : missions::VtolGuessKind::kFlown;
+  missions::VtolResult r;
+  if (landing) {
+    missions::VtolLandingSpec spec;
+    r = missions::SolveVtolLanding(spec, o, kind);
+  } else {
+    missions::VtolTakeoffSpec spec;
+    if (argc > 5) {
+      spec.waypoint_n = {std::atof(argv[3]), std::atof(argv[4]),
+                         std::atof(argv[5])};
+    }
+    r = missions::SolveVtolTakeoff(spec, o, kind);
+  }
+  std::printf("status %s: %s\n", missions::ToString(r.status),
+              r.message.c_str());
+  for (const auto& s : r.stages) {
+    std::printf(
+        "  stage %-16s %-18s it %4d obj %.6g end_viol %.3g  %.2f s  "
+        "(%d vars, %d cons)\n",
+        s.name.c_str(), nlp::ToString(s.status).c_str(), s.iterations,
+        s.objective, s.end_violation, s.seconds, s.variables, s.constraints);
+  }
+  std::printf(
+      "| phase | t [s] | duration [s] | energy [kWh] | [MJ] | flown "
+      "[MJ] | avg P [kW] | peak P [kW] | max wing alpha [deg] | "
+      "stall [s] |\n");
+  for (const auto& p : r.phases) {
+    std::printf(
+        "| %s | %.2f-%.2f | %.2f | %.3f | %.3f | %.3f | %.1f | %.1f | "
+        "%.1f | %.1f |\n",
+        p.name.c_str(), p.t0_s, p.tf_s, p.duration_s(), p.energy_kwh(),
+        p.energy_j / 1e6, p.energy_flown_j / 1e6, p.average_power_w / 1e3,
+        p.peak_power_w / 1e3, p.max_wing_alpha_rad * 57.2958, p.stall_seconds);
+  }
+  std::printf("total %.4f MJ (guess %.4f MJ)\n", r.energy_j / 1e6,
+              r.guess_energy_j / 1e6);
+  const auto& c = r.certificate;
+  std::printf(
+      "certificate %s: defect %.3g (%s), violation %.3g (%s), volume "
+      "%.3g m, end %.3g (%s), stall alpha %.2f deg, %d points\n",
+      c.passed ? "passed" : "FAILED", c.max_defect, c.worst_defect.c_str(),
+      c.max_violation, c.worst_violation.c_str(), c.max_volume_violation_m,
+      c.max_end_violation, c.worst_end.c_str(), c.stall_alpha_rad * 57.2958,
+      c.dense_points);
+  std::printf(
+      "times: guess %.2f s, phases %.2f s, full %.2f s, certificate "
+      "%.2f s, total %.2f s\n",
+      r.times.guess_s, r.times.phases_s, r.times.full_s, r.times.certificate_s,
+      r.times.total_s);
+  return missions::IsSolved(r.status) ? 0 : 1;
+}
