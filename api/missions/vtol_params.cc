@@ -141,7 +141,7 @@ void VtolSolverFromJson(const json& solver, int num_phases,
     } else if (std::string(key) == "divide_and_conquer") {
       o->divide_and_conquer = solver[key].get<bool>();
     } else {
-      o->exact_hessian = solver[key].get<bool>();
+      o->phase_exact_hessian = o->full_exact_hessian = solver[key].get<bool>();
     }
   }
 }
@@ -149,7 +149,8 @@ void VtolSolverFromJson(const json& solver, int num_phases,
 json VtolSolverDescription() {
   return "{intervals: [per phase, 2..200], phase_tolerance (1e-3), tolerance "
          "(1e-5), max_iterations, divide_and_conquer (true), exact_hessian "
-         "(false: L-BFGS)}";
+         "(every stage; default: L-BFGS for the phases, exact for the full "
+         "solve)}";
 }
 
 PlanResponse VtolResponse(const PlanRequest& request,

@@ -59,14 +59,15 @@ double GuessEnergy(const m::TiltwingModel& model,
 }
 
 nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
-                                  int max_iter, std::vector<int> intervals) {
+                                  int max_iter, bool exact,
+                                  std::vector<int> intervals) {
   nlp::OcpSolveOptions so;
   so.settings.tolerance = tol;
   so.settings.constraint_tolerance = tol;
   so.settings.acceptable_tolerance = 10.0 * tol;
   so.settings.max_iterations = max_iter;
   so.settings.print_level = o.print_level;
-  so.settings.exact_hessian = o.exact_hessian;
+  so.settings.exact_hessian = exact;
   so.settings.cancel = o.cancel;
   so.settings.deadline = o.deadline;
   so.refine = false;
@@ -185,9 +186,9 @@ VtolResult SolveVtolMission(const VtolMission& mission,
         ocp::Trajectory g1;
         g1.control_interpolation = ocp::ControlInterpolation::kPiecewiseLinear;
         g1.phases.push_back(p == 0 ? guesses[p] : JoinGuess(guesses[p], x_end));
-        nlp::OcpSolveOptions so =
-            SolveOptions(options, options.phase_tolerance,
-                         options.phase_max_iterations, {intervals[p]});
+        nlp::OcpSolveOptions so = SolveOptions(
+            options, options.phase_tolerance, options.phase_max_iterations,
+            options.phase_exact_hessian, {intervals[p]});
         auto penalty = std::make_shared<VtolEndPenalty>(
             ph.num_states(), mission.phases[p].end_targets,
             options.penalty_weight);
@@ -213,7 +214,7 @@ VtolResult SolveVtolMission(const VtolMission& mission,
           out.status = FromNlp(r.refinement.final.status);
           if (out.status == VtolStatus::kSolved)
             out.status = VtolStatus::kFailed;
-          out.message = stage.name + ": " + r.refinement.final.message;
+          out.message = stage.name + ": " + r.refinement.message;
           out.times.phases_s = Seconds(t_ph);
           out.times.total_s = Seconds(start);
           return out;
@@ -236,9 +237,9 @@ VtolResult SolveVtolMission(const VtolMission& mission,
     }
 
     const Clock::time_point t_full = Clock::now();
-    nlp::OcpSolveOptions so =
-        SolveOptions(options, options.full_tolerance,
-                     options.full_max_iterations, intervals);
+    nlp::OcpSolveOptions so = SolveOptions(
+        options, options.full_tolerance, options.full_max_iterations,
+        options.full_exact_hessian, intervals);
     so.near_solution = near;
     nlp::OcpSolveResult r = nlp::SolveOcp(full, start_guess, so);
     out.times.full_s = Seconds(t_full);

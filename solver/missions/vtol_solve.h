@@ -26,9 +26,12 @@ struct VtolSolveOptions {
   int phase_max_iterations = 400;
   int full_max_iterations = 800;
   double penalty_weight = 1e6;  // J per (violation / scale)^2
-  // Exact (nested-AD) Hessian, or L-BFGS: the tilt-wing loads on Ad2 cost
-  // about 100x their Ad1 Jacobian, so L-BFGS is the default.
-  bool exact_hessian = false;
+  // Exact (nested-AD) Hessian or L-BFGS, per stage: the tilt-wing loads on
+  // Ad2 cost about 100x their Ad1 Jacobian, so the loose phase solves use
+  // L-BFGS and the tight full solve, started near its solution, the exact
+  // Hessian.
+  bool phase_exact_hessian = false;
+  bool full_exact_hessian = true;
   int print_level = 0;
   std::function<bool()> cancel;
   std::optional<std::chrono::steady_clock::time_point> deadline;

@@ -198,5 +198,41 @@ TEST(VtolCertificate, StallAngleIsThePolarMaximum) {
   EXPECT_LT(a, 20.0 * M_PI / 180);
 }
 
+// The flown take-off guess for a changed waypoint is a valid NLP guess:
+// four phases shaped like the problem, joined onto a given start exactly,
+// rates consistent with the actuator states.
+TEST(VtolTakeoffGuess, ChangedWaypointFlownGuessFitsTheProblem) {
+  VtolTakeoffSpec spec;
+  spec.waypoint_n = {2600.0, 900.0, -420.0};
+  const VtolGuess g = TakeoffFlownGuess(spec, m::TiltwingParameters{}, 41);
+  ASSERT_TRUE(g.ok) << g.message;
+  ASSERT_EQ(g.phases.size(), 4u);
+  auto model = std::make_shared<const m::TiltwingModel>();
+  const ocp::MultiPhaseProblem prob =
+      BuildVtolProblem(TakeoffMission(spec), model);
+  ocp::Trajectory t;
+  for (const auto& ph : g.phases) t.phases.push_back(ph);
+  EXPECT_EQ(t.Validate(prob), "");
+  const auto& last = g.phases[3];
+  EXPECT_GE(last.x(m::kY, last.num_nodes() - 1), 900.0 - 1.0);
+  // Joined onto another start: starts there, ends where it ended (but X, Y).
+  Eigen::VectorXd start = last.x.col(0);
+  start[m::kU] += 1.0;
+  start[m::kX] += 50.0;
+  const ocp::PhaseTrajectory j = JoinGuess(last, start);
+  EXPECT_LT((j.x.col(0) - start).norm(), 1e-12);
+  const int n = last.num_nodes() - 1;
+  EXPECT_NEAR(j.x(m::kU, n), last.x(m::kU, n), 1e-12);
+  EXPECT_NEAR(j.x(m::kX, n), last.x(m::kX, n) + 50.0, 1e-12);
+  // Rates are central differences of the actuator states.
+  const int k = 10;
+  const double dt = last.t[k + 1] - last.t[k - 1];
+  EXPECT_NEAR(last.u(m::kTilt, k),
+              (last.x(m::kActuator0 + m::kTilt, k + 1) -
+               last.x(m::kActuator0 + m::kTilt, k - 1)) /
+                  dt,
+              1e-9);
+}
+
 }  // namespace
 }  // namespace vertiplan::missions

@@ -23,7 +23,10 @@ int main(int argc, char** argv) {
       o.intervals.push_back(std::atoi(tok.c_str()));
   }
   if (const char* s = std::getenv("PRINT")) o.print_level = std::atoi(s);
-  if (std::getenv("EXACT")) o.exact_hessian = true;
+  if (const char* s = std::getenv("EXACT")) {  // "pf": phases, full
+    o.phase_exact_hessian = std::strchr(s, 'p') != nullptr;
+    o.full_exact_hessian = std::strchr(s, 'f') != nullptr;
+  }
   if (std::getenv("NODC")) o.divide_and_conquer = false;
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
                              : missions::VtolGuessKind::kFlown;
