@@ -1,7 +1,6 @@
 #include "api/missions/vtol_landing.h"
 
 #include <cmath>
-#include <exception>
 
 #include "api/missions/vtol_params.h"
 
@@ -98,43 +97,13 @@ void VtolLandingHandler::Validate(const json& request_json,
 
 PlanResponse VtolLandingHandler::Solve(const PlanRequest& request,
                                        const SolveControl& control) const {
-  PlanResponse resp;
-  resp.request_id = request.request_id;
-  try {
-    if (request.solver.method == Method::kScp) {
-      resp.status = PlanStatus::kNotImplemented;
-      resp.message =
-          "vtol_landing: method \"scp\" is not implemented; use \"nlp\" or "
-          "\"auto\"";
-      return resp;
-    }
-    json solver = request.solver.extra.is_object() ? request.solver.extra
-                                                   : json::object();
-    if (request.solver.max_iterations)
-      solver["max_iterations"] = *request.solver.max_iterations;
-    if (request.solver.tolerance)
-      solver["tolerance"] = *request.solver.tolerance;
-    missions::VtolLandingSpec spec;
-    missions::VtolGuessKind guess;
-    missions::VtolSolveOptions options;
-    ValidationErrors errors;
-    if (!VtolLandingFromRequest(request.mission, solver, &spec, &guess,
-                                &options, &errors)) {
-      resp.status = PlanStatus::kInvalidInput;
-      resp.message = errors.front().pointer + ": " + errors.front().message;
-      return resp;
-    }
-    options.cancel = control.should_cancel;
-    options.deadline = control.deadline;
-    resp =
-        VtolResponse(request, missions::SolveVtolLanding(spec, options, guess));
-  } catch (const std::exception& ex) {
-    resp = {};
-    resp.request_id = request.request_id;
-    resp.status = PlanStatus::kInternal;
-    resp.message = std::string("vtol_landing: internal error: ") + ex.what();
-  }
-  return resp;
+  return SolveVtolRequest<missions::VtolLandingSpec>(
+      "vtol_landing", request, control, VtolLandingFromRequest,
+      [](const missions::VtolLandingSpec& spec,
+         const missions::VtolSolveOptions& options,
+         missions::VtolGuessKind guess) {
+        return missions::SolveVtolLanding(spec, options, guess);
+      });
 }
 
 }  // namespace vertiplan::api

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <exception>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -40,5 +41,52 @@ PlanResponse VtolResponse(const PlanRequest& request,
                           const missions::VtolResult& result);
 
 nlohmann::json VtolSolverDescription();
+
+// The Solve of both VTOL handlers: refuses method "scp", carries the
+// envelope's solver fields into the mission's solver options, parses the
+// spec with `from_request` and answers with `solve`'s result. Never throws.
+template <class Spec, class FromRequest, class SolveFn>
+PlanResponse SolveVtolRequest(const std::string& kind,
+                              const PlanRequest& request,
+                              const SolveControl& control,
+                              FromRequest from_request, SolveFn solve) {
+  PlanResponse resp;
+  resp.request_id = request.request_id;
+  try {
+    if (request.solver.method == Method::kScp) {
+      resp.status = PlanStatus::kNotImplemented;
+      resp.message = kind +
+                     ": method \"scp\" is not implemented; use \"nlp\" or "
+                     "\"auto\"";
+      return resp;
+    }
+    nlohmann::json solver = request.solver.extra.is_object()
+                                ? request.solver.extra
+                                : nlohmann::json::object();
+    if (request.solver.max_iterations)
+      solver["max_iterations"] = *request.solver.max_iterations;
+    if (request.solver.tolerance)
+      solver["tolerance"] = *request.solver.tolerance;
+    Spec spec;
+    missions::VtolGuessKind guess;
+    missions::VtolSolveOptions options;
+    ValidationErrors errors;
+    if (!from_request(request.mission, solver, &spec, &guess, &options,
+                      &errors)) {
+      resp.status = PlanStatus::kInvalidInput;
+      resp.message = errors.front().pointer + ": " + errors.front().message;
+      return resp;
+    }
+    options.cancel = control.should_cancel;
+    options.deadline = control.deadline;
+    resp = VtolResponse(request, solve(spec, options, guess));
+  } catch (const std::exception& ex) {
+    resp = {};
+    resp.request_id = request.request_id;
+    resp.status = PlanStatus::kInternal;
+    resp.message = kind + ": internal error: " + ex.what();
+  }
+  return resp;
+}
 
 }  // namespace vertiplan::api

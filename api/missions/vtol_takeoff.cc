@@ -1,7 +1,6 @@
 #include "api/missions/vtol_takeoff.h"
 
 #include <cmath>
-#include <exception>
 
 #include "api/missions/vtol_params.h"
 
@@ -108,43 +107,13 @@ void VtolTakeoffHandler::Validate(const json& request_json,
 
 PlanResponse VtolTakeoffHandler::Solve(const PlanRequest& request,
                                        const SolveControl& control) const {
-  PlanResponse resp;
-  resp.request_id = request.request_id;
-  try {
-    if (request.solver.method == Method::kScp) {
-      resp.status = PlanStatus::kNotImplemented;
-      resp.message =
-          "vtol_takeoff: method \"scp\" is not implemented; use \"nlp\" or "
-          "\"auto\"";
-      return resp;
-    }
-    json solver = request.solver.extra.is_object() ? request.solver.extra
-                                                   : json::object();
-    if (request.solver.max_iterations)
-      solver["max_iterations"] = *request.solver.max_iterations;
-    if (request.solver.tolerance)
-      solver["tolerance"] = *request.solver.tolerance;
-    missions::VtolTakeoffSpec spec;
-    missions::VtolGuessKind guess;
-    missions::VtolSolveOptions options;
-    ValidationErrors errors;
-    if (!VtolTakeoffFromRequest(request.mission, solver, &spec, &guess,
-                                &options, &errors)) {
-      resp.status = PlanStatus::kInvalidInput;
-      resp.message = errors.front().pointer + ": " + errors.front().message;
-      return resp;
-    }
-    options.cancel = control.should_cancel;
-    options.deadline = control.deadline;
-    resp =
-        VtolResponse(request, missions::SolveVtolTakeoff(spec, options, guess));
-  } catch (const std::exception& ex) {
-    resp = {};
-    resp.request_id = request.request_id;
-    resp.status = PlanStatus::kInternal;
-    resp.message = std::string("vtol_takeoff: internal error: ") + ex.what();
-  }
-  return resp;
+  return SolveVtolRequest<missions::VtolTakeoffSpec>(
+      "vtol_takeoff", request, control, VtolTakeoffFromRequest,
+      [](const missions::VtolTakeoffSpec& spec,
+         const missions::VtolSolveOptions& options,
+         missions::VtolGuessKind guess) {
+        return missions::SolveVtolTakeoff(spec, options, guess);
+      });
 }
 
 }  // namespace vertiplan::api

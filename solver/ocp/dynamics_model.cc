@@ -21,7 +21,7 @@ void DynamicsModel::Linearize(ConstVectorRef x, ConstVectorRef u,
   Evaluate(xa, ua, pa, out);
   for (int r = 0; r < nx; ++r) {
     f[r] = out[r].value();
-    const Eigen::VectorXd& d = out[r].derivatives();
+    const auto& d = out[r].derivatives();
     for (int c = 0; c < n; ++c) {
       const double v = d.size() == n ? d[c] : 0.0;
       if (c < nx) {

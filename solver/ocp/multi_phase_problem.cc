@@ -1,5 +1,8 @@
 #include "solver/ocp/multi_phase_problem.h"
 
+#include "solver/ocp/autodiff.h"
+
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -30,6 +33,16 @@ std::string CheckPhase(const Phase& ph, int p) {
   if (!ph.model) return Field(p, "model") + ": must be set";
   const int nx = ph.num_states();
   const int nu = ph.num_controls();
+  // Derivatives are taken over a node (nx + nu inputs) and over a Mayer term
+  // (both ends and the duration, 2 nx + 1); the AD scalars have fixed
+  // capacity and release builds would not check it.
+  if (!CheckAdCapacity(std::max(nx + nu, 2 * nx + 1))) {
+    return Field(p, "model") + ": " + std::to_string(nx) + " states and " +
+           std::to_string(nu) +
+           " controls exceed the derivative capacity (nx + nu and 2 nx + 1 "
+           "must be at most " +
+           std::to_string(kAdMaxDerivatives) + ")";
+  }
   if (ph.parameters.size() != ph.model->num_parameters()) {
     return Field(p, "parameters") + ": size must equal model parameters";
   }

@@ -367,7 +367,7 @@ void PtrSubproblem::Emit(
         const Eigen::VectorXd lo = nc->lower(), up = nc->upper();
         for (int r = 0; r < ng; ++r) {
           coeffs_.clear();
-          const Eigen::VectorXd& dg = g[r].derivatives();
+          const auto& dg = g[r].derivatives();
           double lin0 = g[r].value(), m = 0.0;
           for (int j = 0; j < n; ++j) {
             const int c = j < nx ? xs + j : us + j - nx;

@@ -63,7 +63,7 @@ void HessianOf(const ocp::Ad2& s, int n, Eigen::MatrixXd& h) {
   h.setZero(n, n);
   const auto& outer = s.derivatives();
   for (int a = 0; a < outer.size(); ++a) {
-    const Eigen::VectorXd& inner = outer[a].derivatives();
+    const auto& inner = outer[a].derivatives();
     for (int b = 0; b < inner.size(); ++b) h(a, b) = inner[b];
   }
 }
@@ -332,7 +332,7 @@ void Collocation::EnsureJacobians(const double* v) {
       auto block = lay.J.middleCols(j * lay.nz, lay.nz);
       block.setZero();
       for (int k = 0; k < lay.nf; ++k) {
-        const Eigen::VectorXd& d = out[k].derivatives();
+        const auto& d = out[k].derivatives();
         for (int a = 0; a < d.size(); ++a) block(k, a) = d[a];
       }
     }
@@ -387,7 +387,7 @@ void Collocation::Gradient(const double* v, double* grad) {
               v + point_index(static_cast<int>(p), lay.points - 1), lay.nx),
           sigma;
       const ocp::Ad1 phi = m->Evaluate(SeedAd1(e));
-      const Eigen::VectorXd& d = phi.derivatives();
+      const auto& d = phi.derivatives();
       for (int a = 0; a < d.size(); ++a) {
         const int var = a < lay.nx ? point_index(static_cast<int>(p), 0) + a
                         : a < 2 * lay.nx
