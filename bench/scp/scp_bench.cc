@@ -5,6 +5,7 @@
 //   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "bench/scp/ipopt_conic.h"
@@ -144,34 +145,54 @@ struct FirstSubproblem {
   }
 };
 
+// Largest violation of x in the problem's equalities, orthant and cones:
+// Ipopt's objective can undercut the conic one only by this much slack
+// (its tolerance), which the dual bound of the conic solution rules out.
+double MaxViolation(const vertiplan::conic::Problem& p,
+                    const Eigen::VectorXd& x) {
+  double v = p.b.size() ? (p.A * x - p.b).cwiseAbs().maxCoeff() : 0.0;
+  const Eigen::VectorXd s = p.h - p.G * x;
+  for (int i = 0; i < p.cones.nonnegative; ++i) v = std::max(v, -s[i]);
+  int row = p.cones.nonnegative;
+  for (int k : p.cones.soc) {
+    v = std::max(v, s.segment(row + 1, k - 1).norm() - s[row]);
+    row += k;
+  }
+  return v;
+}
+
 void BM_SubproblemConic(benchmark::State& state, Convexification conv) {
   FirstSubproblem f(conv);
-  double obj = 0.0;
+  double obj = 0.0, viol = 0.0;
   int its = 0;
   for (auto _ : state) {
     vertiplan::conic::Solver s;
     s.Setup(f.sub->problem(), {});
     const auto st = s.Solve();
     if (!vertiplan::conic::IsSolved(st)) state.SkipWithError("conic failed");
-    obj = f.sub->Objective(s.solution().x);
+    obj = s.info().objective;  // the QP's objective, as Ipopt reports it
+    viol = MaxViolation(f.sub->problem(), s.solution().x);
     its = s.info().iterations;
   }
   state.counters["objective"] = obj;
+  state.counters["max_violation"] = viol;
   state.counters["solver_iterations"] = its;
   state.counters["variables"] = f.sub->num_variables();
 }
 
 void BM_SubproblemIpopt(benchmark::State& state, Convexification conv) {
   FirstSubproblem f(conv);
-  double obj = 0.0;
+  double obj = 0.0, viol = 0.0;
   int its = 0;
   for (auto _ : state) {
     const auto r = vertiplan::bench::SolveWithIpopt(f.sub->problem(), 1e-8);
     if (!r.solved) state.SkipWithError(("ipopt: " + r.status).c_str());
     obj = r.objective;
+    viol = MaxViolation(f.sub->problem(), r.x);
     its = r.iterations;
   }
   state.counters["objective"] = obj;
+  state.counters["max_violation"] = viol;
   state.counters["solver_iterations"] = its;
 }
 
