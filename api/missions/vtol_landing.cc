@@ -84,15 +84,8 @@ json VtolLandingHandler::Describe() const {
 
 void VtolLandingHandler::Validate(const json& request_json,
                                   ValidationErrors* errors) const {
-  missions::VtolLandingSpec spec;
-  missions::VtolGuessKind guess;
-  missions::VtolSolveOptions options;
-  const json mission = request_json.contains("mission")
-                           ? request_json["mission"]
-                           : json::object();
-  const json solver =
-      request_json.contains("solver") ? request_json["solver"] : json::object();
-  VtolLandingFromRequest(mission, solver, &spec, &guess, &options, errors);
+  ValidateVtolRequest<missions::VtolLandingSpec>(
+      request_json, VtolLandingFromRequest, errors);
 }
 
 PlanResponse VtolLandingHandler::Solve(const PlanRequest& request,

@@ -42,6 +42,22 @@ PlanResponse VtolResponse(const PlanRequest& request,
 
 nlohmann::json VtolSolverDescription();
 
+// The Validate of both VTOL handlers: `from_request` on the request's
+// "mission" and "solver" objects (empty when absent).
+template <class Spec, class FromRequest>
+void ValidateVtolRequest(const nlohmann::json& request_json,
+                         FromRequest from_request, ValidationErrors* errors) {
+  Spec spec;
+  missions::VtolGuessKind guess;
+  missions::VtolSolveOptions options;
+  const auto member = [&](const char* key) {
+    return request_json.contains(key) ? request_json[key]
+                                      : nlohmann::json::object();
+  };
+  from_request(member("mission"), member("solver"), &spec, &guess, &options,
+               errors);
+}
+
 // The Solve of both VTOL handlers: refuses method "scp", carries the
 // envelope's solver fields into the mission's solver options, parses the
 // spec with `from_request` and answers with `solve`'s result. Never throws.

@@ -94,15 +94,8 @@ json VtolTakeoffHandler::Describe() const {
 
 void VtolTakeoffHandler::Validate(const json& request_json,
                                   ValidationErrors* errors) const {
-  missions::VtolTakeoffSpec spec;
-  missions::VtolGuessKind guess;
-  missions::VtolSolveOptions options;
-  const json mission = request_json.contains("mission")
-                           ? request_json["mission"]
-                           : json::object();
-  const json solver =
-      request_json.contains("solver") ? request_json["solver"] : json::object();
-  VtolTakeoffFromRequest(mission, solver, &spec, &guess, &options, errors);
+  ValidateVtolRequest<missions::VtolTakeoffSpec>(
+      request_json, VtolTakeoffFromRequest, errors);
 }
 
 PlanResponse VtolTakeoffHandler::Solve(const PlanRequest& request,

@@ -161,9 +161,28 @@ double MaxViolation(const vertiplan::conic::Problem& p,
   return v;
 }
 
+// The Lagrange dual objective -x'Px/2 - b'y - h'z + c of the solution's
+// multipliers and the infinity norm of the dual residual Px + q + A'y + G'z.
+// z is in the (self-dual) cone at an interior-point solution.
+void DualBound(const vertiplan::conic::Problem& p,
+               const vertiplan::conic::Solution& s, double* bound,
+               double* residual) {
+  const int n = p.num_variables();
+  const Eigen::SparseMatrix<double> P =
+      p.P.rows()
+          ? Eigen::SparseMatrix<double>(p.P.selfadjointView<Eigen::Upper>())
+          : Eigen::SparseMatrix<double>(n, n);
+  const Eigen::VectorXd Px = P * s.x;
+  *residual = (Px + p.q + p.A.transpose() * s.y + p.G.transpose() * s.z)
+                  .cwiseAbs()
+                  .maxCoeff();
+  *bound =
+      -0.5 * s.x.dot(Px) - p.b.dot(s.y) - p.h.dot(s.z) + p.objective_constant;
+}
+
 void BM_SubproblemConic(benchmark::State& state, Convexification conv) {
   FirstSubproblem f(conv);
-  double obj = 0.0, viol = 0.0;
+  double obj = 0.0, viol = 0.0, dual = 0.0, dual_res = 0.0;
   int its = 0;
   for (auto _ : state) {
     vertiplan::conic::Solver s;
@@ -172,10 +191,15 @@ void BM_SubproblemConic(benchmark::State& state, Convexification conv) {
     if (!vertiplan::conic::IsSolved(st)) state.SkipWithError("conic failed");
     obj = s.info().objective;  // the QP's objective, as Ipopt reports it
     viol = MaxViolation(f.sub->problem(), s.solution().x);
+    DualBound(f.sub->problem(), s.solution(), &dual, &dual_res);
     its = s.info().iterations;
   }
   state.counters["objective"] = obj;
   state.counters["max_violation"] = viol;
+  // Recomputed here from x, y, z, not taken from the solver's Info: a lower
+  // bound on every feasible point's objective when dual_residual ~ 0.
+  state.counters["dual_bound"] = dual;
+  state.counters["dual_residual"] = dual_res;
   state.counters["solver_iterations"] = its;
   state.counters["variables"] = f.sub->num_variables();
 }
