@@ -202,6 +202,20 @@ bool RunwayLandingFromRequest(const json& mission, const json& solver,
     Number(solver, "w_tr", "/solver", 1e-6, 1e9, &s.ptr.trust_region_weight, e);
     Integer(solver, "max_iterations", "/solver", 1, 1000, &s.ptr.max_iterations,
             e);
+    if (solver.contains("rules")) {
+      const json& v = solver["rules"];
+      const std::string r = v.is_string() ? v.get<std::string>() : "";
+      if (r == "paper_then_robust") {
+        s.rules = missions::PtrRules::kPaperThenRobust;
+      } else if (r == "robust") {
+        s.rules = missions::PtrRules::kRobust;
+      } else if (r == "paper") {
+        s.rules = missions::PtrRules::kPaper;
+      } else {
+        Err(e, "/solver/rules", "invalid_value",
+            "must be \"paper_then_robust\", \"robust\" or \"paper\"");
+      }
+    }
   }
   if (e->size() == before) {
     if (const std::string v = s.Validate(); !v.empty())
@@ -235,7 +249,8 @@ json RunwayLandingHandler::Describe() const {
          "semi_axes_m}]"},
         {"segments", "{base: 20, final: 10}"},
         {"solver",
-         "{extrapolation (gamma, 1..3), w_vc, w_tr, max_iterations}"}}}};
+         "{extrapolation (gamma, 1..3), w_vc, w_tr, max_iterations, rules: "
+         "paper_then_robust (default) | robust | paper}"}}}};
 }
 
 void RunwayLandingHandler::Validate(const json& request_json,
@@ -318,6 +333,10 @@ PlanResponse RunwayLandingHandler::Solve(const PlanRequest& request,
                          {"trust_region", Num(h.trust_region)},
                          {"total", Num(h.total)},
                          {"reference_defect", Num(h.reference_defect)},
+                         {"w_vc", Num(h.virtual_control_weight)},
+                         {"w_tr", Num(h.trust_region_weight)},
+                         {"merit_ratio", Num(h.merit_ratio)},
+                         {"accepted", h.accepted},
                          {"subproblem_status",
                           std::string(conic::ToString(h.subproblem_status))},
                          {"subproblem_iterations", h.subproblem_iterations},
@@ -333,6 +352,10 @@ PlanResponse RunwayLandingHandler::Solve(const PlanRequest& request,
         {"virtual_control", Num(r.ptr.virtual_control)},
         {"trust_region", Num(r.ptr.trust_region)},
         {"extrapolation", spec.ptr.extrapolation},
+        {"rules", std::string(missions::ToString(r.rules_used))},
+        {"runs", r.runs},
+        {"total_iterations", r.total_iterations},
+        {"total_time_s", Num(r.total_time_s)},
         {"alignment", std::string(missions::ToString(spec.alignment))},
         {"switch_time_s", Num(r.switch_time_s)},
         {"timings_s",

@@ -2,9 +2,11 @@
 // none), the continuous-time case (54) with and without the integral
 // constraints, the two cylinders, the crosswinds (55). Prints iterations,
 // cost, median solve time over `repeats` solves (one thread), the time by
-// stage, and the certificate. `rcam_scenarios [repeats] [filter] [history]`:
-// only cases whose name contains `filter`; `history` prints every
-// iteration of the last solve.
+// stage, and the certificate. `rcam_scenarios [repeats] [filter] [flags]`:
+// only cases whose name contains `filter`; flags (comma-separated):
+// `history` prints every iteration of the last solve, `paper` / `robust`
+// select the xPTR rules (default paper_then_robust; `iter` counts the
+// iterations of both runs when it fell back).
 #include <time.h>
 
 #include <algorithm>
@@ -31,7 +33,10 @@ static double ThreadCpuSeconds() {
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const std::string filter = argc > 2 ? argv[2] : "";
-  const bool history = argc > 3 && std::string(argv[3]) == "history";
+  const std::string flags = argc > 3 ? argv[3] : "";
+  const bool history = flags.find("history") != std::string::npos;
+  const bool paper = flags.find("paper") != std::string::npos;
+  const bool robust = flags.find("robust") != std::string::npos;
   struct Row {
     std::string name, scenario;
     AlignmentMode mode;
@@ -78,8 +83,9 @@ int main(int argc, char** argv) {
       {"(55) wind -5 E", "wind-", AlignmentMode::kTwoPhase, -1},
   };
   std::printf(
-      "%-18s %-15s %5s %9s %9s %9s %8s %8s %8s  %-5s %9s %9s %9s %9s  %s\n",
-      "case", "status", "iter", "cost", "median_s", "cpu_s", "disc_s",
+      "%-18s %-15s %-6s %5s %9s %9s %9s %8s %8s %8s  %-5s %9s %9s %9s %9s  "
+      "%s\n",
+      "case", "status", "rules", "iter", "cost", "median_s", "cpu_s", "disc_s",
       "conic_s", "ratio", "cert", "defect_m", "roll_dns", "align_dns",
       "obst_dns", "certificate");
   double base = 0.0;
@@ -92,6 +98,8 @@ int main(int argc, char** argv) {
     spec.stc_trigger_gradient = row.stc_gradient;
     spec.ptr.virtual_control_weight = row.w_vc;
     spec.ptr.trust_region_weight = row.w_tr;
+    if (paper) spec.rules = missions::PtrRules::kPaper;
+    if (robust) spec.rules = missions::PtrRules::kRobust;
     if (row.enter_final >= 0)
       spec.enter_final_at_trigger_altitude = row.enter_final == 1;
     if (row.mode == AlignmentMode::kTwoPhase) {
@@ -113,11 +121,13 @@ int main(int argc, char** argv) {
     if (base == 0.0) base = med;
     const auto& c = r.certificate;
     std::printf(
-        "%-18s %-15s %5d %9.4f %9.3f %9.3f %8.3f %8.3f %8.2f  %-5s %9.3f %9.4f "
+        "%-18s %-15s %-6s %5d %9.4f %9.3f %9.3f %8.3f %8.3f %8.2f  %-5s %9.3f "
+        "%9.4f "
         "%9.2f "
         "%9.4f  %s\n",
         row.name.c_str(), std::string(scp::ToString(r.ptr.status)).c_str(),
-        r.ptr.iterations, r.ptr.objective, med, med_cpu,
+        r.rules_used == missions::PtrRules::kPaper ? "paper" : "robust",
+        r.total_iterations, r.ptr.objective, med, med_cpu,
         r.ptr.timings.discretize_s,
         r.ptr.timings.conic_solve_s + r.ptr.timings.conic_setup_s, med / base,
         c.passed ? "pass" : "FAIL", c.max_interval_defect_position_m,

@@ -124,6 +124,18 @@ std::string_view ToString(AlignmentMode mode) {
   return "unknown";
 }
 
+std::string_view ToString(PtrRules rules) {
+  switch (rules) {
+    case PtrRules::kPaperThenRobust:
+      return "paper_then_robust";
+    case PtrRules::kRobust:
+      return "robust";
+    case PtrRules::kPaper:
+      return "paper";
+  }
+  return "unknown";
+}
+
 Eigen::Matrix3d Obstacle::H() const {
   if (kind == Kind::kEllipsoid) return shape;
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -353,17 +365,49 @@ RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
     return r;
   }
   const RunwayLandingProblem b = BuildRunwayLanding(spec);
-  r.ptr = scp::SolvePtr(b.problem, b.mesh, b.z0, b.options, control);
-  if (scp::HasIterate(r.ptr.status) && r.ptr.trajectory.num_phases() > 0) {
-    if (r.ptr.z.allFinite()) {
-      r.certificate = verify::VerifyRunwayLanding(
-          b.problem, r.ptr.trajectory, RunwayChecksFor(spec),
-          RunwayCertificateOptionsFor(spec));
-    } else {
-      r.certificate.message = "not verified: the iterate is not finite";
+  auto run = [&](PtrRules rules) {
+    scp::PtrOptions o = b.options;
+    if (rules == PtrRules::kPaper) o.UsePaperRules();
+    r.rules_used = rules;
+    r.certificate = {};
+    r.ptr = scp::SolvePtr(b.problem, b.mesh, b.z0, o, control);
+    ++r.runs;
+    r.total_time_s += r.ptr.timings.total_s;
+    r.total_iterations += r.ptr.iterations;
+    if (scp::HasIterate(r.ptr.status) && r.ptr.trajectory.num_phases() > 0) {
+      if (r.ptr.z.allFinite()) {
+        r.certificate = verify::VerifyRunwayLanding(
+            b.problem, r.ptr.trajectory, RunwayChecksFor(spec),
+            RunwayCertificateOptionsFor(spec));
+      } else {
+        r.certificate.message = "not verified: the iterate is not finite";
+      }
+      if (r.ptr.trajectory.num_phases() > 1)
+        r.switch_time_s = r.ptr.trajectory.phases[1].start_time();
     }
-    if (r.ptr.trajectory.num_phases() > 1)
-      r.switch_time_s = r.ptr.trajectory.phases[1].start_time();
+  };
+  if (spec.rules == PtrRules::kRobust) {
+    run(PtrRules::kRobust);
+    return r;
+  }
+  run(PtrRules::kPaper);
+  const bool interrupted = r.ptr.status == scp::Status::kCancelled ||
+                           r.ptr.status == scp::Status::kDeadline;
+  const bool good =
+      r.ptr.status == scp::Status::kConverged && r.certificate.passed;
+  if (spec.rules == PtrRules::kPaperThenRobust && !good && !interrupted) {
+    scp::PtrResult first = r.ptr;
+    verify::RunwayCertificate first_cert = r.certificate;
+    const double first_switch = r.switch_time_s;
+    run(PtrRules::kRobust);
+    // A converged paper run beats an unconverged robust one.
+    if (first.status == scp::Status::kConverged &&
+        r.ptr.status != scp::Status::kConverged) {
+      r.ptr = std::move(first);
+      r.certificate = std::move(first_cert);
+      r.switch_time_s = first_switch;
+      r.rules_used = PtrRules::kPaper;
+    }
   }
   return r;
 }

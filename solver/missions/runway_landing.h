@@ -21,6 +21,15 @@ namespace vertiplan::missions {
 enum class AlignmentMode { kTwoPhase, kStateTriggered, kNone };
 std::string_view ToString(AlignmentMode mode);
 
+// Which xPTR rules solve the landing. kPaper: Algorithm 1 as published
+// (PtrOptions::UsePaperRules). kRobust: the acceptance test, the bounded
+// duration step and the growing virtual-control weight (PtrOptions
+// defaults). kPaperThenRobust (default): the paper's rules, and when they
+// do not converge to a certified plan, the robust ones from the same guess:
+// the paper's cost where it succeeds, the robust rules' reach where not.
+enum class PtrRules { kPaperThenRobust, kRobust, kPaper };
+std::string_view ToString(PtrRules rules);
+
 struct Obstacle {
   enum class Kind { kEllipsoid, kCylinder };
   Kind kind = Kind::kCylinder;
@@ -80,6 +89,7 @@ struct RunwayLandingSpec {
   int final_segments = 10;  // two-phase: final approach
   // w_vc, w_tr, gamma, tolerances, I_max.
   scp::PtrOptions ptr = DefaultPtrOptions();
+  PtrRules rules = PtrRules::kPaperThenRobust;
   models::RcamParameters model;
 
   std::string Validate() const;
@@ -115,6 +125,12 @@ struct RunwayLandingResult {
   verify::RunwayCertificate certificate;
   double switch_time_s = 0.0;  // start of the final approach (two-phase)
   std::string error;           // non-empty: the spec was invalid
+  // The rules of the returned run, how many xPTR runs were made (2 when
+  // kPaperThenRobust fell back) and their summed wall time.
+  PtrRules rules_used = PtrRules::kPaper;
+  int runs = 0;
+  double total_time_s = 0.0;
+  int total_iterations = 0;
 };
 
 // Validate, build, solve by xPTR, certify. Never throws.

@@ -61,11 +61,11 @@ StudyRun RunAlgorithm2(const RunwayLandingSpec& base, double w_vc,
   for (int a = 1; a <= 2; ++a) {
     run.attempts = a;
     const RunwayLandingResult r = SolveRunwayLanding(spec);
-    run.time_s += r.ptr.timings.total_s;
+    run.time_s += r.total_time_s;
     if (r.ptr.status == scp::Status::kConverged) {
       run.outcome = StudyOutcome::kSuccess;
       run.cost = r.ptr.objective;
-      run.iterations = r.ptr.iterations;
+      run.iterations = r.total_iterations;
       run.certified = r.certificate.passed;
       return run;
     }

@@ -42,7 +42,13 @@ class PtrSubproblem {
  public:
   PtrSubproblem(const ocp::MultiPhaseProblem& prob,
                 const transcription::Mesh& mesh, const PtrOptions& opt, int nh)
-      : prob_(prob), mesh_(mesh), opt_(opt), lay_(prob, mesh), nh_(nh) {
+      : prob_(prob),
+        mesh_(mesh),
+        opt_(opt),
+        lay_(prob, mesh),
+        nh_(nh),
+        wvc_(opt.virtual_control_weight),
+        wtr_(opt.trust_region_weight) {
     nz_ = lay_.size();
     scale_.resize(nz_);
     for (int p = 0; p < lay_.num_phases(); ++p) {
@@ -78,6 +84,11 @@ class PtrSubproblem {
   const Eigen::VectorXd& scale() const { return scale_; }
   int num_z() const { return nz_; }
   const conic::Problem& qp() const { return qp_; }
+  double virtual_control_weight() const { return wvc_; }
+  // Takes effect at the next Assemble (only q changes: the pattern is kept).
+  void set_virtual_control_weight(double w) { wvc_ = w; }
+  double trust_region_weight() const { return wtr_; }
+  void set_trust_region_weight(double w) { wtr_ = w; }
 
   // iv[p][k]: discretisation of interval k of phase p about zbar.
   void Assemble(
@@ -176,6 +187,7 @@ class PtrSubproblem {
   const PtrOptions& opt_;
   VariableLayout lay_;
   int nh_;
+  double wvc_, wtr_;
   int nz_ = 0, nvd_ = 0, nvc_ = 0;
   std::vector<int> vd_offset_, vc_offset_;
   Eigen::VectorXd scale_;
@@ -195,8 +207,8 @@ void PtrSubproblem::Emit(
     bool /*setup*/) {
   const Eigen::VectorXd& s = scale_;
   const PtrObjective& obj = opt_.objective;
-  const double wtr = opt_.trust_region_weight;
-  const double wvc = opt_.virtual_control_weight;
+  const double wtr = wtr_;
+  const double wvc = wvc_;
 
   // ---- Objective: trust region (45) on every scaled variable.
   for (int c = 0; c < nz_; ++c) {
@@ -388,8 +400,14 @@ void PtrSubproblem::Emit(
     const ocp::Duration& dur = ph.duration;
     if (!dur.is_fixed()) {
       const int c = lay_.duration(p);
-      G(InRow(dur.upper / s[c]), c, 1.0);
-      G(InRow(-dur.lower / s[c]), c, -1.0);
+      double lo = dur.lower, up = dur.upper;
+      const double ratio = opt_.duration_step_ratio;
+      if (ratio > 0.0 && zbar[c] > 0.0) {
+        lo = std::max(lo, std::min(up, zbar[c] / ratio));
+        up = std::min(up, std::max(lo, zbar[c] * ratio));
+      }
+      G(InRow(up / s[c]), c, 1.0);
+      G(InRow(-lo / s[c]), c, -1.0);
     }
     // Continuous-time constraints (41), as  lin <= slack.
     if (nh_ > 0) {
@@ -578,37 +596,54 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
   std::vector<std::vector<transcription::FohInterval>> iv(lay.num_phases());
   for (int p = 0; p < lay.num_phases(); ++p) iv[p].resize(lay.num_nodes(p) - 1);
   Eigen::VectorXd xk, uk, uk1;
-  // Discretises about z and returns the max scaled defect of z itself.
-  auto discretize = [&](const Eigen::VectorXd& z) {
-    double maxdef = 0.0;
-    for (int p = 0; p < lay.num_phases(); ++p) {
-      const double sigma = z[lay.duration(p)];
-      foh[p]->set_substeps(substeps_for(p, sigma));
-      if (p == 0) res.substeps = foh[p]->substeps();
-      const Eigen::VectorXd& tau = mesh.tau[p];
-      for (int k = 0; k + 1 < lay.num_nodes(p); ++k) {
-        xk = z.segment(lay.state(p, k), lay.nx(p));
-        uk = z.segment(lay.control(p, k), lay.nu(p));
-        uk1 = z.segment(lay.control(p, k + 1), lay.nu(p));
-        foh[p]->Discretize(xk, uk, uk1, sigma * (tau[k + 1] - tau[k]),
-                           &iv[p][k]);
-        const int x1 = lay.state(p, k + 1);
-        for (int j = 0; j < lay.nx(p); ++j) {
-          maxdef = std::max(
-              maxdef, std::abs(iv[p][k].x_end[j] - z[x1 + j]) / sc[x1 + j]);
-        }
-      }
-    }
-    return maxdef;
+  // Discretises about z into out; the max and the l1 sum of z's own scaled
+  // defects (the l1 sum adds the continuous-time integrals: the nonlinear
+  // counterpart of J_vc).
+  struct Defects {
+    double max = 0.0, l1 = 0.0;
   };
+  auto discretize =
+      [&](const Eigen::VectorXd& z,
+          std::vector<std::vector<transcription::FohInterval>>* out) {
+        Defects d;
+        for (int p = 0; p < lay.num_phases(); ++p) {
+          const double sigma = z[lay.duration(p)];
+          foh[p]->set_substeps(substeps_for(p, sigma));
+          if (p == 0) res.substeps = foh[p]->substeps();
+          const Eigen::VectorXd& tau = mesh.tau[p];
+          for (int k = 0; k + 1 < lay.num_nodes(p); ++k) {
+            xk = z.segment(lay.state(p, k), lay.nx(p));
+            uk = z.segment(lay.control(p, k), lay.nu(p));
+            uk1 = z.segment(lay.control(p, k + 1), lay.nu(p));
+            transcription::FohInterval& f = (*out)[p][k];
+            foh[p]->Discretize(xk, uk, uk1, sigma * (tau[k + 1] - tau[k]), &f);
+            const int x1 = lay.state(p, k + 1);
+            for (int j = 0; j < lay.nx(p); ++j) {
+              const double e = std::abs(f.x_end[j] - z[x1 + j]) / sc[x1 + j];
+              d.max = std::max(d.max, e);
+              d.l1 += e;
+            }
+            if (nh > 0) d.l1 += f.y_end.cwiseMax(0.0).sum();
+          }
+        }
+        if (!std::isfinite(d.l1))
+          d.max = d.l1 = std::numeric_limits<double>::infinity();
+        return d;
+      };
+  std::vector<std::vector<transcription::FohInterval>> iv_trial = iv;
 
   conic::Solver solver;
   if (control.should_cancel) solver.SetCancelCallback(control.should_cancel);
   bool ready = false;
-  Eigen::VectorXd zbar = z0, zhat(z0.size());
+  Eigen::VectorXd zbar = z0, zhat(z0.size()), ztrial(z0.size());
   Status status = Status::kNotRun;
   std::string message;
-  double last_defect = 0.0;
+  int stalled = 0;  // consecutive iterations with J_tr < eps_tr <= J_vc
+  Clock::time_point t0 = Clock::now();
+  Defects ref = discretize(zbar, &iv);
+  double ref_objective =
+      PtrObjectiveValue(prob, lay, mesh, opt.objective, zbar);
+  res.timings.discretize_s += Seconds(t0, Clock::now());
   for (int it = 1; it <= opt.max_iterations; ++it) {
     if (control.should_cancel && control.should_cancel()) {
       status = Status::kCancelled;
@@ -622,12 +657,8 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
     }
     PtrIteration rec;
     rec.iteration = it;
-    Clock::time_point t0 = Clock::now();
-    rec.reference_defect = discretize(zbar);
-    last_defect = rec.reference_defect;
-    rec.discretize_time_s = Seconds(t0, Clock::now());
-    res.timings.discretize_s += rec.discretize_time_s;
-    if (!std::isfinite(rec.reference_defect)) {
+    rec.reference_defect = ref.max;
+    if (!std::isfinite(ref.max)) {
       status = Status::kSubproblemFailed;
       message = "the reference trajectory's flow is not finite at iteration " +
                 std::to_string(it);
@@ -670,23 +701,84 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
     }
     const Eigen::VectorXd& x = solver.solution().x;
     sub.Extract(x, zhat);
+    const double wvc = sub.virtual_control_weight();
+    const double wtr = sub.trust_region_weight();
     rec.virtual_control = sub.VirtualControl(x);
     rec.trust_region = sub.TrustRegion(x, zbar);
     rec.objective = PtrObjectiveValue(prob, lay, mesh, opt.objective, zhat);
-    rec.total = rec.objective +
-                opt.virtual_control_weight * rec.virtual_control +
-                opt.trust_region_weight * rec.trust_region;
+    rec.virtual_control_weight = wvc;
+    rec.trust_region_weight = wtr;
+    rec.total =
+        rec.objective + wvc * rec.virtual_control + wtr * rec.trust_region;
+    const bool converged =
+        rec.virtual_control < opt.tolerance_virtual_control &&
+        rec.trust_region < opt.tolerance_trust_region;
+    // Extrapolation (50), then the candidate's own flow: the next reference,
+    // and with the acceptance test its true merit.
+    ztrial = zbar + opt.extrapolation * (zhat - zbar);
+    t0 = Clock::now();
+    const Defects trial = discretize(ztrial, &iv_trial);
+    rec.discretize_time_s = Seconds(t0, Clock::now());
+    res.timings.discretize_s += rec.discretize_time_s;
+    const double trial_objective =
+        PtrObjectiveValue(prob, lay, mesh, opt.objective, ztrial);
+    bool accept = true;
+    if (opt.acceptance_test && !converged) {
+      const double merit_ref = ref_objective + wvc * ref.l1;
+      const double merit_trial = std::isfinite(trial.l1)
+                                     ? trial_objective + wvc * trial.l1
+                                     : std::numeric_limits<double>::infinity();
+      const double predicted =
+          merit_ref - (rec.objective + wvc * rec.virtual_control);
+      const double actual = merit_ref - merit_trial;
+      // A predicted decrease at round-off level cannot be judged.
+      const bool judgeable = predicted > 1e-9 * (1.0 + std::abs(merit_ref));
+      rec.merit_ratio = judgeable ? actual / predicted : 1.0;
+      if (!std::isfinite(rec.merit_ratio)) rec.merit_ratio = -1.0;
+      double w = wtr;
+      if (rec.merit_ratio < opt.acceptance_ratio) {
+        accept = false;
+        w *= opt.trust_region_growth;
+      } else if (rec.merit_ratio < opt.acceptance_ratio_good) {
+        w *= std::sqrt(opt.trust_region_growth);
+      } else if (rec.merit_ratio > opt.acceptance_ratio_very_good) {
+        w = std::max(opt.trust_region_weight,
+                     w / std::sqrt(opt.trust_region_growth));
+      }
+      sub.set_trust_region_weight(std::min(w, opt.trust_region_weight_max));
+    }
+    rec.accepted = accept;
     res.history.push_back(rec);
-    // Extrapolation (50).
-    zbar += opt.extrapolation * (zhat - zbar);
-    res.virtual_control = rec.virtual_control;
-    res.trust_region = rec.trust_region;
-    res.total_cost = rec.total;
-    if (rec.virtual_control < opt.tolerance_virtual_control &&
-        rec.trust_region < opt.tolerance_trust_region) {
+    if (accept) {
+      zbar.swap(ztrial);
+      iv.swap(iv_trial);
+      ref = trial;
+      ref_objective = trial_objective;
+      res.virtual_control = rec.virtual_control;
+      res.trust_region = rec.trust_region;
+      res.total_cost = rec.total;
+    }
+    if (!accept && wtr >= opt.trust_region_weight_max) {
+      status = Status::kTrustRegionCollapsed;
+      message = "step rejected at the largest trust-region weight (" +
+                std::to_string(opt.trust_region_weight_max) +
+                ") at iteration " + std::to_string(it) +
+                ": no descent on the true merit";
+      break;
+    }
+    if (converged) {
       status = Status::kConverged;
       message = "converged in " + std::to_string(it) + " iterations";
       break;
+    }
+    stalled = accept && rec.trust_region < opt.tolerance_trust_region &&
+                      rec.virtual_control >= opt.tolerance_virtual_control
+                  ? stalled + 1
+                  : (accept ? 0 : stalled);
+    if (stalled >= 2 && opt.virtual_control_growth > 1.0) {
+      sub.set_virtual_control_weight(std::min(
+          opt.virtual_control_weight_max, wvc * opt.virtual_control_growth));
+      stalled = 0;
     }
   }
   if (status == Status::kNotRun) {
@@ -696,15 +788,12 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
   }
   res.status = status;
   res.message = message;
+  res.virtual_control_weight = sub.virtual_control_weight();
   res.z = zbar;
   res.trajectory = PtrTrajectory(prob, lay, mesh, zbar);
-  res.objective = PtrObjectiveValue(prob, lay, mesh, opt.objective, zbar);
-  {
-    const Clock::time_point t0 = Clock::now();
-    res.max_defect =
-        std::isfinite(last_defect) ? discretize(zbar) : last_defect;
-    res.timings.discretize_s += Seconds(t0, Clock::now());
-  }
+  res.objective = ref_objective;
+  res.max_defect = ref.max;
+  res.trust_region_weight = sub.trust_region_weight();
   res.timings.total_s = Seconds(t_start, Clock::now());
   return res;
 }

@@ -24,6 +24,12 @@ struct PtrIteration {
   double virtual_control = 0.0;  // J_vc (44), scaled units
   double trust_region = 0.0;     // J_tr (45), scaled units
   double total = 0.0;            // (49) = objective + w_vc J_vc + w_tr J_tr
+  double virtual_control_weight = 0.0;  // w_vc of this subproblem
+  double trust_region_weight = 0.0;     // w_tr of this subproblem
+  // Acceptance test: true merit decrease over the decrease the subproblem
+  // predicted (1 when not judged); a rejected step leaves the reference.
+  double merit_ratio = 1.0;
+  bool accepted = true;
   double reference_defect =
       0.0;  // max scaled |flow - next node| at the reference
   conic::Status subproblem_status = conic::Status::kUnsolved;
@@ -51,6 +57,8 @@ struct PtrResult {
   double virtual_control = 0.0;
   double trust_region = 0.0;
   double max_defect = 0.0;  // max scaled |FOH flow - next node| of z
+  double virtual_control_weight = 0.0;  // w_vc at the end (grown if stalled)
+  double trust_region_weight = 0.0;     // w_tr at the end (acceptance test)
   int substeps = 0;  // RK4 substeps per interval of the first phase, last used
   std::vector<PtrIteration> history;
   PtrTimings timings;

@@ -30,6 +30,40 @@ std::string PtrOptions::Validate(int nx, int nu) const {
     return Bad("trust_region_weight", trust_region_weight,
                "must be finite and > 0");
   }
+  if (!(virtual_control_growth >= 1.0) ||
+      !std::isfinite(virtual_control_growth)) {
+    return Bad("virtual_control_growth", virtual_control_growth,
+               "must be finite and >= 1 (1: fixed weight)");
+  }
+  if (!(virtual_control_weight_max >= virtual_control_weight) ||
+      !std::isfinite(virtual_control_weight_max)) {
+    return Bad("virtual_control_weight_max", virtual_control_weight_max,
+               "must be finite and >= virtual_control_weight");
+  }
+  if (!(duration_step_ratio == 0.0 || duration_step_ratio > 1.0) ||
+      !std::isfinite(duration_step_ratio)) {
+    return Bad("duration_step_ratio", duration_step_ratio,
+               "must be 0 (off) or finite and > 1");
+  }
+  if (!(acceptance_ratio >= 0.0) || !(acceptance_ratio < 1.0))
+    return Bad("acceptance_ratio", acceptance_ratio, "must lie in [0, 1)");
+  if (!(acceptance_ratio_good >= acceptance_ratio) ||
+      !(acceptance_ratio_good <= acceptance_ratio_very_good)) {
+    return Bad("acceptance_ratio_good", acceptance_ratio_good,
+               "must lie in [acceptance_ratio, acceptance_ratio_very_good]");
+  }
+  if (!(acceptance_ratio_very_good < 1.0))
+    return Bad("acceptance_ratio_very_good", acceptance_ratio_very_good,
+               "must be < 1");
+  if (!(trust_region_growth > 1.0) || !std::isfinite(trust_region_growth)) {
+    return Bad("trust_region_growth", trust_region_growth,
+               "must be finite and > 1");
+  }
+  if (!(trust_region_weight_max >= trust_region_weight) ||
+      !std::isfinite(trust_region_weight_max)) {
+    return Bad("trust_region_weight_max", trust_region_weight_max,
+               "must be finite and >= trust_region_weight");
+  }
   if (!(extrapolation >= 1.0) || !(extrapolation <= 3.0)) {
     return Bad("extrapolation", extrapolation, "must lie in [1, 3]");
   }

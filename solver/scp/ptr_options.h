@@ -31,6 +31,32 @@ struct PtrOptions {
   double extrapolation = 1.0;               // gamma of (50); 1: plain PTR
   double tolerance_virtual_control = 1e-6;  // eps_vc on J_vc
   double tolerance_trust_region = 1e-3;     // eps_tr on J_tr
+  // Beyond the paper: when the step has converged (J_tr < eps_tr) but J_vc
+  // has not on two consecutive iterations, the l1 penalty is not exact (w_vc
+  // is below the dynamics multipliers) and the iterates settle on an
+  // infeasible stationary point; w_vc is then multiplied by this factor, up
+  // to virtual_control_weight_max. 1: the paper's fixed weight.
+  double virtual_control_growth = 10.0;
+  double virtual_control_weight_max = 1e6;
+  // Beyond the paper: an acceptance test on the true merit J^d + w_vc * (l1
+  // of the nonlinear defects and continuous-time integrals) of the
+  // (extrapolated) candidate against the subproblem's prediction. ratio <
+  // acceptance_ratio: rejected, w_tr *= trust_region_growth; below
+  // acceptance_ratio_good: accepted, w_tr *= sqrt(growth); above
+  // acceptance_ratio_very_good: w_tr /= sqrt(growth), never below the
+  // initial trust_region_weight. false: every step is taken (the paper).
+  bool acceptance_test = true;
+  // Beyond the paper: each phase duration may change by at most this factor
+  // per iteration (sigma in [sigma_ref / r, r sigma_ref]); the linearisation
+  // in sigma is only local, and a first step from the straight-line guess
+  // otherwise collapses a phase to a few seconds, flown by virtual control.
+  // 0: no such bound (the paper).
+  double duration_step_ratio = 2.0;
+  double acceptance_ratio = 0.1;
+  double acceptance_ratio_good = 0.25;
+  double acceptance_ratio_very_good = 0.75;
+  double trust_region_growth = 4.0;
+  double trust_region_weight_max = 1e6;
   // RK4 substeps per node interval; 0: re-chosen at every iteration so that
   // no substep of the reference is longer than max_substep_s.
   int substeps = 0;
@@ -40,6 +66,14 @@ struct PtrOptions {
   std::vector<int> continuous_time_states;
   PtrObjective objective;
   conic::Settings conic;
+
+  // The paper's Algorithm 1 as published: fixed weights, every step taken,
+  // no bound on the duration step (the three rules above switched off).
+  void UsePaperRules() {
+    virtual_control_growth = 1.0;
+    acceptance_test = false;
+    duration_step_ratio = 0.0;
+  }
 
   // Empty when valid; otherwise "PtrOptions.<field> = <value>: <rule>".
   std::string Validate(int num_states, int num_controls) const;

@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "solver/missions/runway_landing.h"
+#include "solver/missions/runway_landing_study.h"
 #include "solver/scp/ptr.h"
+#include "solver/transcription/variable_layout.h"
 
 namespace vertiplan::missions {
 namespace {
@@ -89,7 +91,9 @@ TEST_F(SmallLanding, VirtualControlAndTrustRegionDriveTermination) {
     EXPECT_FALSE(h.virtual_control < spec.ptr.tolerance_virtual_control &&
                  h.trust_region < spec.ptr.tolerance_trust_region)
         << "should have stopped at iteration " << h.iteration;
-    EXPECT_NEAR(h.total, h.objective + 1e2 * h.virtual_control + h.trust_region,
+    EXPECT_NEAR(h.total,
+                h.objective + h.virtual_control_weight * h.virtual_control +
+                    h.trust_region_weight * h.trust_region,
                 1e-9);
   }
 }
@@ -112,7 +116,9 @@ TEST_F(SmallLanding, ExtrapolationStepIsGammaTimesTheSubproblemStep) {
   RunwayLandingSpec spec = Small();
   spec.ptr.max_iterations = 1;
   const RunwayLandingProblem b = BuildRunwayLanding(spec);
-  scp::PtrOptions o1 = b.options, o2 = b.options;
+  scp::PtrOptions o1 = b.options;
+  o1.UsePaperRules();  // every step taken, as (50) is written
+  scp::PtrOptions o2 = o1;
   o2.extrapolation = 1.5;
   const scp::PtrResult r1 = scp::SolvePtr(b.problem, b.mesh, b.z0, o1);
   const scp::PtrResult r2 = scp::SolvePtr(b.problem, b.mesh, b.z0, o2);
@@ -193,6 +199,7 @@ TEST(RunwayLanding, StateTriggeredAlignmentConvergesOnScenarioC) {
   EXPECT_NEAR(rc.ptr.objective, 10.9931, 0.06 * 10.9931);
   RunwayLandingSpec paper = cone;
   paper.stc_trigger_gradient = true;
+  paper.rules = PtrRules::kPaper;
   paper.ptr.max_iterations = 60;
   const RunwayLandingResult rp = SolveRunwayLanding(paper);
   EXPECT_EQ(rp.ptr.status, scp::Status::kMaxIterations);
@@ -202,6 +209,95 @@ TEST(RunwayLanding, StateTriggeredAlignmentConvergesOnScenarioC) {
   const size_t n = h.size();
   EXPECT_NEAR(h[n - 1].objective, h[n - 3].objective, 1e-2);
   EXPECT_GT(std::abs(h[n - 1].objective - h[n - 2].objective), 0.1);
+  // The robust rules (acceptance test on the true merit) leave the cycle.
+  paper.rules = PtrRules::kRobust;
+  paper.ptr.max_iterations = 100;
+  const RunwayLandingResult rr = SolveRunwayLanding(paper);
+  EXPECT_EQ(rr.ptr.status, scp::Status::kConverged) << rr.ptr.message;
+  EXPECT_TRUE(rr.certificate.passed) << rr.certificate.message;
+}
+
+// Beyond the paper. Monte Carlo case 36 (around A, seed 1): the paper's
+// rules settle with J_tr -> 0 but J_vc ~ 4e-4 (w_vc = 1e2 is below the
+// multipliers of the last interval's dynamics) until I_max; the robust rules
+// grow w_vc once the step has converged and the run converges, certified,
+// and the default rules fall back to them.
+TEST(RunwayLanding, RobustRulesConvergeWherePaperRulesStall) {
+  RunwayLandingSpec spec;
+  bool found = false;
+  for (const StudyCase& c : MonteCarloCases(100, 1)) {
+    if (c.index == 36) {
+      spec = c.spec;
+      found = true;
+    }
+  }
+  ASSERT_TRUE(found);
+  spec.rules = PtrRules::kPaper;
+  const RunwayLandingResult paper = SolveRunwayLanding(spec);
+  EXPECT_EQ(paper.ptr.status, scp::Status::kMaxIterations);
+  EXPECT_GT(paper.ptr.virtual_control, 1e-4);
+  EXPECT_LT(paper.ptr.trust_region, 1e-4);
+  EXPECT_EQ(paper.runs, 1);
+  for (const auto& h : paper.ptr.history) {
+    EXPECT_EQ(h.virtual_control_weight, 1e2);
+    EXPECT_TRUE(h.accepted);
+  }
+
+  spec.rules = PtrRules::kRobust;
+  const RunwayLandingResult robust = SolveRunwayLanding(spec);
+  ASSERT_EQ(robust.ptr.status, scp::Status::kConverged) << robust.ptr.message;
+  EXPECT_TRUE(robust.certificate.passed) << robust.certificate.message;
+  EXPECT_LT(robust.ptr.iterations, 60);
+  // The rules acted: some step was judged and the weights moved.
+  bool judged = false, moved = false;
+  for (const auto& h : robust.ptr.history) {
+    judged = judged || h.merit_ratio != 1.0;
+    moved = moved || h.trust_region_weight != 1.0 ||
+            h.virtual_control_weight != 1e2;
+    EXPECT_GE(h.trust_region_weight, 1.0);
+    EXPECT_GE(h.virtual_control_weight, 1e2);
+  }
+  EXPECT_TRUE(judged);
+  EXPECT_TRUE(moved);
+
+  spec.rules = PtrRules::kPaperThenRobust;
+  const RunwayLandingResult both = SolveRunwayLanding(spec);
+  EXPECT_EQ(both.runs, 2);
+  EXPECT_EQ(both.rules_used, PtrRules::kRobust);
+  EXPECT_EQ(both.ptr.status, scp::Status::kConverged);
+  EXPECT_EQ(both.total_iterations,
+            paper.ptr.iterations + robust.ptr.iterations);
+  EXPECT_NEAR(both.ptr.objective, robust.ptr.objective, 1e-9);
+}
+
+// The duration of a phase moves by at most the step ratio per iteration
+// (robust rules); the paper's first step from the straight-line guess is
+// not bounded so.
+TEST_F(SmallLanding, DurationStepIsBoundedPerIteration) {
+  RunwayLandingSpec spec = Small();
+  spec.rules = PtrRules::kRobust;
+  spec.ptr.max_iterations = 1;
+  spec.ptr.acceptance_test = false;  // keep the first step
+  const RunwayLandingProblem b = BuildRunwayLanding(spec);
+  const scp::PtrResult r = scp::SolvePtr(b.problem, b.mesh, b.z0, b.options);
+  ASSERT_EQ(r.history.size(), 1u);
+  const transcription::VariableLayout lay(b.problem, b.mesh);
+  for (int p = 0; p < lay.num_phases(); ++p) {
+    const double s0 = b.z0[lay.duration(p)], s1 = r.z[lay.duration(p)];
+    EXPECT_LE(s1, 2.0 * s0 * (1 + 1e-6)) << p;
+    EXPECT_GE(s1, 0.5 * s0 * (1 - 1e-6)) << p;
+  }
+  scp::PtrOptions bad = b.options;
+  bad.duration_step_ratio = 0.5;
+  EXPECT_NE(bad.Validate(13, 4).find("duration_step_ratio"), std::string::npos);
+  bad = b.options;
+  bad.virtual_control_growth = 0.5;
+  EXPECT_NE(bad.Validate(13, 4).find("virtual_control_growth"),
+            std::string::npos);
+  bad = b.options;
+  bad.acceptance_ratio_good = 0.9;
+  EXPECT_NE(bad.Validate(13, 4).find("acceptance_ratio_good"),
+            std::string::npos);
 }
 
 // Section IV.B: node-wise roll limits let the roll exceed 15 deg between

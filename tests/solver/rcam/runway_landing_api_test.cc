@@ -56,16 +56,22 @@ TEST(RunwayLandingApi, ValidationNamesThePointer) {
        {{{"kind", "cylinder"}, {"center_m", {0, 0, 0}}, {"radius_m", -3}}}}};
   missions::RunwayLandingSpec spec;
   ValidationErrors errors;
-  EXPECT_FALSE(RunwayLandingFromRequest(mission, json{{"extrapolation", 0.5}},
-                                        &spec, &errors));
+  EXPECT_FALSE(RunwayLandingFromRequest(
+      mission, json{{"extrapolation", 0.5}, {"rules", "fast"}}, &spec,
+      &errors));
   std::set<std::string> ptrs;
   for (const auto& e : errors) ptrs.insert(e.pointer);
   for (const char* p :
        {"/mission/alignment", "/mission/initial_state/position_m",
         "/mission/segments/base", "/mission/obstacles/0/radius_m",
-        "/solver/extrapolation"}) {
+        "/solver/extrapolation", "/solver/rules"}) {
     EXPECT_TRUE(ptrs.count(p)) << p;
   }
+  missions::RunwayLandingSpec paper;
+  ValidationErrors none;
+  EXPECT_TRUE(RunwayLandingFromRequest(
+      {{"kind", "runway_landing"}}, json{{"rules", "paper"}}, &paper, &none));
+  EXPECT_EQ(paper.rules, missions::PtrRules::kPaper);
 }
 
 TEST(RunwayLandingApi, SolvesACertifiedPlan) {
