@@ -21,17 +21,18 @@ int main(int argc, char** argv) {
   std::printf("cases %zu (seed 1, %d threads)\n", cases.size(), threads);
   std::printf(
       "gamma  success  first_attempt  div  maxit  resolved  certified  "
-      "mean_cost  mean_iter  mean_time_s\n");
+      "mean_cost  mean_iter  mean_time_s  mean_cpu_s\n");
   std::fflush(stdout);
   for (double g : gammas) {
     const auto rows = RunMonteCarlo(cases, {g}, threads);
     const auto& r = rows.front();
     std::printf(
-        "%.1f  %3d (%.2f%%)  %3d  %3d  %3d  %d/%d  %d  %.4f  %.2f  %.3f\n",
+        "%.1f  %3d (%.2f%%)  %3d  %3d  %3d  %d/%d  %d  %.4f  %.2f  %.3f  "
+        "%.3f\n",
         r.gamma, r.success, 100.0 * r.success / r.cases, r.first_attempt,
         r.fail_divergence, r.fail_max_iterations, r.resolved_on_retry,
         r.fail_divergence + r.fail_max_iterations, r.certified, r.mean_cost,
-        r.mean_iterations, r.mean_time_s);
+        r.mean_iterations, r.mean_time_s, r.mean_cpu_s);
     std::fflush(stdout);
   }
   return 0;

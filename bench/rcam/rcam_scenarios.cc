@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
       const double c0 = ThreadCpuSeconds();
       r = missions::SolveRunwayLanding(spec);
       cpu.push_back(ThreadCpuSeconds() - c0);
-      t.push_back(r.ptr.timings.total_s);
+      t.push_back(r.total_time_s);
     }
     std::sort(t.begin(), t.end());
     std::sort(cpu.begin(), cpu.end());

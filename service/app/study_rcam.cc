@@ -54,8 +54,10 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
   line("Mean iteration count", [&](const missions::StudyRow& r) {
     return num(r.mean_iterations, "%.2f");
   });
-  line("Mean computation time (s)",
+  line("Mean computation time (s, wall)",
        [&](const missions::StudyRow& r) { return num(r.mean_time_s, "%.3f"); });
+  line("Mean computation time (s, thread CPU)",
+       [&](const missions::StudyRow& r) { return num(r.mean_cpu_s, "%.3f"); });
   line("Failures resolved (1e3,10)", [&](const missions::StudyRow& r) {
     return std::to_string(r.resolved_on_retry) + "/" +
            std::to_string(r.fail_divergence + r.fail_max_iterations);

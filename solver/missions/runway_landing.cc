@@ -154,6 +154,8 @@ std::string RunwayLandingSpec::Validate() const {
   if (!(velocity_mps[0] > 0.0)) return "velocity_mps[0]: must be > 0";
   if (base_segments < 2 || base_segments > 200)
     return "base_segments: must lie in [2, 200]";
+  if (paper_attempt_iterations < 1)
+    return "paper_attempt_iterations: must be >= 1";
   if (final_segments < 1 || final_segments > 200)
     return "final_segments: must lie in [1, 200]";
   for (size_t i = 0; i < obstacles.size(); ++i) {
@@ -368,6 +370,11 @@ RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
   auto run = [&](PtrRules rules) {
     scp::PtrOptions o = b.options;
     if (rules == PtrRules::kPaper) o.UsePaperRules();
+    if (rules == PtrRules::kPaper && spec.rules == PtrRules::kPaperThenRobust) {
+      o.max_iterations =
+          std::min(o.max_iterations, spec.paper_attempt_iterations);
+      o.stop_when_stalled = true;
+    }
     r.rules_used = rules;
     r.certificate = {};
     r.ptr = scp::SolvePtr(b.problem, b.mesh, b.z0, o, control);

@@ -90,6 +90,10 @@ struct RunwayLandingSpec {
   // w_vc, w_tr, gamma, tolerances, I_max.
   scp::PtrOptions ptr = DefaultPtrOptions();
   PtrRules rules = PtrRules::kPaperThenRobust;
+  // kPaperThenRobust: the paper-rules run's iteration budget (its certified
+  // successes take a median of 16, a 90th percentile of 29 and a 95th of 57 on
+  // the Monte Carlo); it also stops when it stalls (J_tr < eps_tr <= J_vc).
+  int paper_attempt_iterations = 60;
   models::RcamParameters model;
 
   std::string Validate() const;

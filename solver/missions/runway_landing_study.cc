@@ -1,5 +1,6 @@
 #include "solver/missions/runway_landing_study.h"
 
+#include <time.h>
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -9,6 +10,13 @@ namespace vertiplan::missions {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) +
+         1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 }  // namespace
 
@@ -60,7 +68,9 @@ StudyRun RunAlgorithm2(const RunwayLandingSpec& base, double w_vc,
   spec.ptr.trust_region_weight = w_tr;
   for (int a = 1; a <= 2; ++a) {
     run.attempts = a;
+    const double c0 = ThreadCpuSeconds();
     const RunwayLandingResult r = SolveRunwayLanding(spec);
+    run.cpu_s += ThreadCpuSeconds() - c0;
     run.time_s += r.total_time_s;
     if (r.ptr.status == scp::Status::kConverged) {
       run.outcome = StudyOutcome::kSuccess;
@@ -118,6 +128,7 @@ std::vector<StudyRow> RunMonteCarlo(const std::vector<StudyCase>& cases,
         row.mean_cost += r.cost;
         row.mean_iterations += r.iterations;
         row.mean_time_s += r.time_s;
+        row.mean_cpu_s += r.cpu_s;
       } else {
         if (r.outcome == StudyOutcome::kFailDivergence) ++row.fail_divergence;
         if (r.outcome == StudyOutcome::kFailMaxIterations)
@@ -129,6 +140,7 @@ std::vector<StudyRow> RunMonteCarlo(const std::vector<StudyCase>& cases,
       row.mean_cost /= row.success;
       row.mean_iterations /= row.success;
       row.mean_time_s /= row.success;
+      row.mean_cpu_s /= row.success;
     }
     rows.push_back(row);
   }

@@ -23,7 +23,8 @@ struct StudyRun {
   int attempts = 0;
   double cost = 0.0;       // J^d of the successful attempt
   int iterations = 0;      // of the successful attempt
-  double time_s = 0.0;     // all attempts
+  double time_s = 0.0;     // all attempts, wall
+  double cpu_s = 0.0;      // all attempts, this thread's CPU time
   bool certified = false;  // certificate of the successful attempt
 };
 
@@ -44,6 +45,9 @@ struct StudyRow {
   int resolved_on_retry = 0;  // failures solved again from (10 w_vc, 10 w_tr)
   int certified = 0;
   double mean_cost = 0.0, mean_iterations = 0.0, mean_time_s = 0.0;
+  // Over the successes too: thread CPU time, the figure for one dedicated
+  // core when the machine is shared.
+  double mean_cpu_s = 0.0;
 };
 
 // Table 4 for each gamma over the cases, on `threads` worker threads (each

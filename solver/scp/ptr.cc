@@ -775,6 +775,12 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
                       rec.virtual_control >= opt.tolerance_virtual_control
                   ? stalled + 1
                   : (accept ? 0 : stalled);
+    if (stalled >= 2 && opt.stop_when_stalled) {
+      status = Status::kMaxIterations;
+      message = "stalled at iteration " + std::to_string(it) +
+                ": the step converged (J_tr < eps_tr) but J_vc did not";
+      break;
+    }
     if (stalled >= 2 && opt.virtual_control_growth > 1.0) {
       sub.set_virtual_control_weight(std::min(
           opt.virtual_control_weight_max, wvc * opt.virtual_control_growth));

@@ -38,6 +38,9 @@ struct PtrOptions {
   // to virtual_control_weight_max. 1: the paper's fixed weight.
   double virtual_control_growth = 10.0;
   double virtual_control_weight_max = 1e6;
+  // Stop (status max_iterations, message "stalled") instead of growing w_vc
+  // at that signature: for a first run whose failure hands over to others.
+  bool stop_when_stalled = false;
   // Beyond the paper: an acceptance test on the true merit J^d + w_vc * (l1
   // of the nonlinear defects and continuous-time integrals) of the
   // (extrapolated) candidate against the subproblem's prediction. ratio <

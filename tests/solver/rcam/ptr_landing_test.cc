@@ -265,8 +265,10 @@ TEST(RunwayLanding, RobustRulesConvergeWherePaperRulesStall) {
   EXPECT_EQ(both.runs, 2);
   EXPECT_EQ(both.rules_used, PtrRules::kRobust);
   EXPECT_EQ(both.ptr.status, scp::Status::kConverged);
-  EXPECT_EQ(both.total_iterations,
-            paper.ptr.iterations + robust.ptr.iterations);
+  // Its paper-rules run stopped at the stall, well before I_max.
+  EXPECT_GE(both.total_iterations, robust.ptr.iterations + 2);
+  EXPECT_LT(both.total_iterations,
+            robust.ptr.iterations + spec.paper_attempt_iterations);
   EXPECT_NEAR(both.ptr.objective, robust.ptr.objective, 1e-9);
 }
 
