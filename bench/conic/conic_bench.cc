@@ -49,6 +49,7 @@ struct Options {
   int reps = 51;
   int ipopt_reps = 3;
   bool ipopt = true;
+  bool detail = false;
   std::string filter;
 };
 
@@ -95,6 +96,20 @@ void Run(const Case& c, const Options& o) {
       std::string(ToString(in.status)).c_str(), in.iterations, in.objective,
       ours * 1e3, ip_it.c_str(), ip_obj.c_str(), ip_time.c_str(),
       ratio.c_str());
+  if (o.detail) {
+    int refinements = 0, regularised = 0;
+    for (const IterationRecord& r : in.history) {
+      refinements += r.refinement_steps;
+      regularised += r.regularised_pivots;
+    }
+    std::printf(
+        "    KKT nnz %ld, L nnz %ld; last solve: factorisations %.3f ms, "
+        "linear solves %.3f ms, total %.3f ms; refinement steps (combined "
+        "direction) %d, regularised pivots %d\n",
+        in.kkt_nnz, in.factor_nnz, in.factor_time_s * 1e3,
+        in.linear_solve_time_s * 1e3, in.solve_time_s * 1e3, refinements,
+        regularised);
+  }
   std::fflush(stdout);
 }
 
@@ -109,12 +124,14 @@ int main(int argc, char** argv) {
       o.ipopt_reps = std::max(1, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--no-ipopt")) {
       o.ipopt = false;
+    } else if (!std::strcmp(argv[i], "--detail")) {
+      o.detail = true;
     } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
       o.filter = argv[++i];
     } else {
       std::fprintf(stderr,
                    "usage: conic_bench [--reps N] [--ipopt-reps N] "
-                   "[--no-ipopt] [--filter SUBSTRING]\n");
+                   "[--no-ipopt] [--detail] [--filter SUBSTRING]\n");
       return 2;
     }
   }
