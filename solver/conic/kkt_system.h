@@ -25,7 +25,7 @@ class KktSystem {
  public:
   struct Options {
     std::string backend = "ldl";  // "ldl" or "eigen"
-    int expansion_min_dim = 5;
+    int expansion_min_dim = 3;
     double static_reg = 1e-8;
     double dynamic_eps = 1e-13;
     double dynamic_delta = 2e-7;

@@ -27,8 +27,13 @@ struct Settings {
   // A step shorter than this stops the iteration (insufficient progress).
   double min_step = 1e-7;
   // Second-order cones of at least this dimension enter the KKT matrix as a
-  // diagonal plus two extra rows instead of a dense block.
-  int soc_expansion_min_dim = 5;
+  // diagonal plus two extra rows instead of a dense block. Default 3 (every
+  // SOC): the LDL' of a dense block -(H + eps I) loses its last pivot to
+  // roundoff once H is ill-conditioned near the optimum (cond ~ w0^4), which
+  // the dynamic regularisation then replaces; the expansion has no such
+  // cancellation (OCP benchmark: 483 regularised pivots and 16 iterations
+  // with dense 4-blocks, none and 12 expanded).
+  int soc_expansion_min_dim = 3;
   // Refinement stops when the residual is below abs + rel * ||rhs||_inf.
   double refinement_abs_tol = 1e-12;
   double refinement_rel_tol = 1e-13;

@@ -478,9 +478,9 @@ Status Solver::Impl::Run() {
     if (st.verbosity >= 2) {
       std::fprintf(stderr,
                    "%3d  pobj %+.6e  pres %.2e  dres %.2e  gap %.2e  mu %.2e  "
-                   "k/t %.2e  step %.3f\n",
+                   "k/t %.2e  step %.3f  kkt %.2e\n",
                    it, rec.primal_objective, pres, dres, gap_abs, mu,
-                   kappa / tau, last_step);
+                   kappa / tau, last_step, kkt_worst);
     }
     // Merit: the worst of the three relative optimality measures.
     const double merit = std::max({pres, dres, std::min(gap_abs, gap_rel)});
