@@ -1,6 +1,6 @@
 # Conic solver benchmark: ours vs Ipopt (same problems, same run, medians).
 # Run: build/test/bench/conic/conic_bench [--reps N] [--ipopt-reps N]
-#      [--no-ipopt] [--filter SUBSTRING]
+#      [--no-ipopt] [--detail] [--filter SUBSTRING]
 add_executable(conic_bench conic_bench.cc ipopt_socp.cc ocp_problems.cc)
 target_link_libraries(conic_bench PRIVATE vertiplan_solver)
 target_compile_definitions(conic_bench PRIVATE

@@ -2,7 +2,8 @@
 // the same problems in the same run, printed as a markdown table.
 //
 //   build/test/bench/conic/conic_bench [--reps N] [--ipopt-reps N]
-//                                      [--no-ipopt] [--filter SUBSTRING]
+//                                      [--no-ipopt] [--detail]
+//                                      [--filter SUBSTRING]
 //
 // Times are per-thread CPU time (the benchmark machine is shared, so wall
 // time is noisier; both solvers are single-threaded). Ours: Solve() after one
