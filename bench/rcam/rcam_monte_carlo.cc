@@ -1,7 +1,10 @@
 // Table 4 of the landing paper: `rcam_monte_carlo [samples_per_origin]
-// [threads] [gamma]` (default: 100, all cores, gammas 1.0 1.2 1.4 1.6).
+// [threads] [gamma] [rules]` (default: 100, all cores, gammas 1.0 1.2 1.4
+// 1.6, rules paper_then_robust; gamma 0 = all four; rules paper | robust |
+// paper_then_robust).
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -13,12 +16,27 @@ int main(int argc, char** argv) {
   int threads = argc > 2
                     ? std::atoi(argv[2])
                     : static_cast<int>(std::thread::hardware_concurrency());
-  const auto cases = MonteCarloCases(per, 1);
+  auto cases = MonteCarloCases(per, 1);
+  PtrRules rules = PtrRules::kPaperThenRobust;
+  if (argc > 4) {
+    const std::string r = argv[4];
+    if (r == "paper") {
+      rules = PtrRules::kPaper;
+    } else if (r == "robust") {
+      rules = PtrRules::kRobust;
+    } else if (r != "paper_then_robust") {
+      std::fprintf(stderr,
+                   "rules: must be paper, robust or paper_then_robust\n");
+      return 2;
+    }
+  }
+  for (StudyCase& c : cases) c.spec.rules = rules;
   // One gamma at a time, each row printed when done: a long run that has to
   // be stopped still leaves its finished columns.
   std::vector<double> gammas = {1.0, 1.2, 1.4, 1.6};
-  if (argc > 3) gammas = {std::atof(argv[3])};
-  std::printf("cases %zu (seed 1, %d threads)\n", cases.size(), threads);
+  if (argc > 3 && std::atof(argv[3]) > 0.0) gammas = {std::atof(argv[3])};
+  std::printf("cases %zu (seed 1, %d threads, rules %s)\n", cases.size(),
+              threads, std::string(ToString(rules)).c_str());
   std::printf(
       "gamma  success  first_attempt  div  maxit  resolved  certified  "
       "mean_cost  mean_iter  mean_time_s  mean_cpu_s\n");

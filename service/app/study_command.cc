@@ -332,6 +332,7 @@ void RegisterStudyCommand(CLI::App& app, CommandRegistry& registry) {
     unsigned long long seed = 1;
     std::vector<double> gammas{1.0, 1.2, 1.4, 1.6};
     int threads = 0;
+    std::string rules = "paper_then_robust";
   };
   auto* rca = new Rcam{};
   rc->add_option("--samples", rca->samples, "samples around each of A, B, C")
@@ -340,9 +341,12 @@ void RegisterStudyCommand(CLI::App& app, CommandRegistry& registry) {
   rc->add_option("--gammas", rca->gammas, "extrapolation factors");
   rc->add_option("--threads", rca->threads, "worker threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
+  rc->add_option("--rules", rca->rules,
+                 "xPTR rules: paper_then_robust (default), robust, paper")
+      ->check(CLI::IsMember({"paper_then_robust", "robust", "paper"}));
   registry.Add(rc, [rca] {
-    return RunRcamMonteCarlo(rca->samples, rca->seed, rca->gammas,
-                             rca->threads);
+    return RunRcamMonteCarlo(rca->samples, rca->seed, rca->gammas, rca->threads,
+                             rca->rules);
   });
 }
 

@@ -10,16 +10,29 @@
 namespace vertiplan::app {
 
 int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
-                      const std::vector<double>& gammas, int threads) {
+                      const std::vector<double>& gammas, int threads,
+                      const std::string& rules) {
+  missions::PtrRules r = missions::PtrRules::kPaperThenRobust;
+  if (rules == "paper") {
+    r = missions::PtrRules::kPaper;
+  } else if (rules == "robust") {
+    r = missions::PtrRules::kRobust;
+  } else if (rules != "paper_then_robust") {
+    std::fprintf(stderr,
+                 "--rules: must be paper_then_robust, robust or paper\n");
+    return 2;
+  }
   if (threads <= 0)
     threads =
         static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto cases = missions::MonteCarloCases(samples_per_origin, seed);
+  auto cases = missions::MonteCarloCases(samples_per_origin, seed);
+  for (auto& c : cases) c.spec.rules = r;
   const auto rows = missions::RunMonteCarlo(cases, gammas, threads);
   std::printf(
       "RCAM landing Monte Carlo: %d cases (%d around each of A, B, C), seed "
-      "%llu, %d threads\n",
-      static_cast<int>(cases.size()), samples_per_origin, seed, threads);
+      "%llu, %d threads, rules %s\n",
+      static_cast<int>(cases.size()), samples_per_origin, seed, threads,
+      rules.c_str());
   std::printf("%-28s", "gamma");
   for (const auto& r : rows) std::printf("%16.1f", r.gamma);
   std::printf("\n");
