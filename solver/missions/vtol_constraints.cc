@@ -150,7 +150,7 @@ template <class S, class X, class U, class G>
 void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g) const {
   using std::sqrt;
   namespace m = models;
-  const models::TiltwingLoads<S> loads = model_->template Loads<S>(x, u);
+  const models::TiltwingLoads<S>& loads = model_->template SharedLoads<S>(x, u);
   const auto& par = model_->parameters();
   const double mg = par.mass_kg * par.gravity_mps2;
   g[0] = loads.force.x / mg;
@@ -216,17 +216,17 @@ void TiltwingPathConstraint::Evaluate(const ocp::Ad2Vector& x,
 double TiltwingElectricPower::Evaluate(ocp::ConstVectorRef x,
                                        ocp::ConstVectorRef u,
                                        ocp::ConstVectorRef /*p*/) const {
-  return model_->Loads<double>(x, u).electric_power;
+  return model_->SharedLoads<double>(x, u).electric_power;
 }
 ocp::Ad1 TiltwingElectricPower::Evaluate(const ocp::Ad1Vector& x,
                                          const ocp::Ad1Vector& u,
                                          const ocp::Ad1Vector& /*p*/) const {
-  return model_->Loads<ocp::Ad1>(x, u).electric_power;
+  return model_->SharedLoads<ocp::Ad1>(x, u).electric_power;
 }
 ocp::Ad2 TiltwingElectricPower::Evaluate(const ocp::Ad2Vector& x,
                                          const ocp::Ad2Vector& u,
                                          const ocp::Ad2Vector& /*p*/) const {
-  return model_->Loads<ocp::Ad2>(x, u).electric_power;
+  return model_->SharedLoads<ocp::Ad2>(x, u).electric_power;
 }
 
 template double VtolSurfaceFloor<double>(const VtolProcedureVolume&,

@@ -68,6 +68,7 @@ nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
   so.settings.max_iterations = max_iter;
   so.settings.print_level = o.print_level;
   so.settings.exact_hessian = exact;
+  so.settings.differenced_hessian = o.differenced_hessian;
   so.settings.cancel = o.cancel;
   so.settings.deadline = o.deadline;
   so.refine = false;

@@ -26,12 +26,14 @@ struct VtolSolveOptions {
   int phase_max_iterations = 400;
   int full_max_iterations = 800;
   double penalty_weight = 1e6;  // J per (violation / scale)^2
-  // Exact (nested-AD) Hessian or L-BFGS, per stage: the tilt-wing loads on
-  // Ad2 cost about 100x their Ad1 Jacobian, so the loose phase solves use
-  // L-BFGS and the tight full solve, started near its solution, the exact
-  // Hessian.
-  bool phase_exact_hessian = false;
+  // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
+  // measured not to converge on these problems.
+  bool phase_exact_hessian = true;
   bool full_exact_hessian = true;
+  // With an exact Hessian: by differences of the exact Ad1 gradients (true)
+  // or by nested AD (false; the tilt-wing loads on Ad2 cost about 100x their
+  // Ad1 Jacobian).
+  bool differenced_hessian = true;
   int print_level = 0;
   std::function<bool()> cancel;
   std::optional<std::chrono::steady_clock::time_point> deadline;

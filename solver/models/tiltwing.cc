@@ -1,9 +1,13 @@
 #include "solver/models/tiltwing.h"
 
+#include <atomic>
+
 namespace vertiplan::models {
 
 TiltwingModel::TiltwingModel(const TiltwingParameters& params)
     : params_(params) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id.fetch_add(1);
   inertia_ << params.ixx, 0.0, -params.ixz, 0.0, params.iyy, 0.0, -params.ixz,
       0.0, params.izz;
   inv_inertia_ = inertia_.inverse();

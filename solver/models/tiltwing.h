@@ -1,7 +1,11 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "solver/models/tiltwing_loads.h"
@@ -62,11 +66,20 @@ class TiltwingModel final : public ocp::ModelBase<TiltwingModel> {
     return loads;
   }
 
+  // Loads(x, u), remembered per thread and scalar type for the last input:
+  // the dynamics, the running cost (P_el) and the path rows of one
+  // collocation point evaluate the same loads in a row, and on Ad1 / Ad2
+  // they are nearly all of the cost. The key is the loads' inputs (values
+  // and derivative vectors); the reference stays valid until the next call
+  // on this thread with the same scalar type.
+  template <class S, class X, class U>
+  const TiltwingLoads<S>& SharedLoads(const X& x, const U& u) const;
+
   template <class S, class X, class U, class P, class O>
   void Dynamics(const X& x, const U& u, const P& /*p*/, O& xdot) const {
     using std::cos;
     using std::sin;
-    const TiltwingLoads<S> loads = Loads<S>(x, u);
+    const TiltwingLoads<S>& loads = SharedLoads<S>(x, u);
     const S uu(x[kU]), vv(x[kV]), ww(x[kW]);
     const S pp(x[kP]), qq(x[kQ]), rr(x[kR]);
     const S sphi = sin(S(x[kPhi])), cphi = cos(S(x[kPhi]));
@@ -104,7 +117,63 @@ class TiltwingModel final : public ocp::ModelBase<TiltwingModel> {
 
  private:
   TiltwingParameters params_;
+  // Identifies the parameters for SharedLoads (copies share it, and their
+  // parameters).
+  std::uint64_t id_ = 0;
   Eigen::Matrix3d inertia_, inv_inertia_;
 };
+
+namespace tiltwing_detail {
+
+// Bitwise equality of two scalars, derivatives included (NaN never matches
+// itself, which only costs a recomputation).
+inline bool SameScalar(double a, double b) { return a == b; }
+template <class D>
+bool SameScalar(const Eigen::AutoDiffScalar<D>& a,
+                const Eigen::AutoDiffScalar<D>& b) {
+  if (!SameScalar(a.value(), b.value())) return false;
+  const auto& da = a.derivatives();
+  const auto& db = b.derivatives();
+  if (da.size() != db.size()) return false;
+  for (Eigen::Index i = 0; i < da.size(); ++i) {
+    if (!SameScalar(da[i], db[i])) return false;
+  }
+  return true;
+}
+
+// Inputs of the loads: body velocity and rates, actuator states and rates.
+inline constexpr int kLoadsInputs = 6 + 2 * kNumActuators;
+
+template <class S>
+struct LoadsCache {
+  std::uint64_t owner = 0;  // 0: empty
+  std::array<S, kLoadsInputs> key;
+  TiltwingLoads<S> loads;
+};
+
+}  // namespace tiltwing_detail
+
+template <class S, class X, class U>
+const TiltwingLoads<S>& TiltwingModel::SharedLoads(const X& x,
+                                                   const U& u) const {
+  static thread_local tiltwing_detail::LoadsCache<S> cache;
+  std::array<S, tiltwing_detail::kLoadsInputs> key;
+  for (int i = 0; i < 6; ++i) key[i] = S(x[i]);
+  for (int i = 0; i < kNumActuators; ++i) {
+    key[6 + i] = S(x[kActuator0 + i]);
+    key[6 + kNumActuators + i] = S(u[i]);
+  }
+  bool hit = cache.owner == id_;
+  for (int i = 0; hit && i < tiltwing_detail::kLoadsInputs; ++i) {
+    hit = tiltwing_detail::SameScalar(key[i], cache.key[i]);
+  }
+  if (!hit) {
+    cache.owner = 0;  // stays invalid if the evaluation throws
+    cache.loads = Loads<S>(x, u);
+    cache.key = key;
+    cache.owner = id_;
+  }
+  return cache.loads;
+}
 
 }  // namespace vertiplan::models

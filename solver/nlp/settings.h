@@ -28,6 +28,12 @@ struct Settings {
   // derivatives are evaluated; for models whose nested-AD Hessian is the
   // dominant cost).
   bool exact_hessian = true;
+  // With exact_hessian: second derivatives by forward differences of the
+  // exact first derivatives of each collocation point's Lagrangian term
+  // (one Ad1 evaluation per point variable) instead of nested AD (one Ad2
+  // evaluation per point). Much cheaper for large models (tilt-wing: about
+  // 20x); relative error about 1e-7.
+  bool differenced_hessian = false;
   double warm_mu_init =
       1e-4;             // [mu_init] for starts near a solution (InitialGuess)
   int print_level = 0;  // [print_level] 0 is silent; the banner is always off

@@ -60,6 +60,10 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
     result.message = msg;
     return result;
   }
+  nlp.set_hessian_mode(
+      settings.differenced_hessian
+          ? transcription::Collocation::HessianMode::kDifferencedGradient
+          : transcription::Collocation::HessianMode::kNestedAd);
   result.num_variables = nlp.num_variables();
   result.num_constraints = nlp.num_constraints();
   result.jacobian_nnz = nlp.jacobian_nnz();

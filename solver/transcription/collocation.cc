@@ -117,9 +117,55 @@ void Collocation::ProbeSparsity(PhaseLayout& lay,
     if (any) lay.cross_pattern.push_back(a);
   }
   lay.hess_pattern.clear();
+  std::vector<bool> column(lay.nz, false);
   for (int a = 0; a < lay.nz; ++a) {
     for (int b = 0; b <= a; ++b) {
-      if (hess[a][b]) lay.hess_pattern.emplace_back(a, b);
+      if (hess[a][b]) {
+        lay.hess_pattern.emplace_back(a, b);
+        column[a] = column[b] = true;
+      }
+    }
+  }
+  lay.hess_columns.clear();
+  for (int a = 0; a < lay.nz; ++a) {
+    if (column[a]) lay.hess_columns.push_back(a);
+  }
+}
+
+void Collocation::DifferencedHessian(
+    PhaseLayout& lay, const NodeFunctions& fn, const double* z, int j,
+    const Eigen::Ref<const Eigen::VectorXd>& w) {
+  const int nz = lay.nz;
+  hz_.setZero(nz, nz);
+  // The gradient at z itself is in the cached Jacobian.
+  g0_.noalias() = lay.J.middleCols(j * nz, nz).transpose() * w;
+  lay.ad_z.resize(nz);
+  lay.ad_out.resize(lay.nf);
+  for (int a : lay.hess_columns) {
+    // sqrt(machine epsilon) relative to the variable (forward differences
+    // of exact gradients: truncation and rounding both about 1e-8).
+    const double h = 1.5e-8 * std::max(1.0, std::abs(z[a]));
+    for (int b = 0; b < nz; ++b) {
+      lay.ad_z[b] = ocp::Ad1(z[b] + (b == a ? h : 0.0), nz, b);
+    }
+    // The step actually taken, after rounding.
+    const double step = lay.ad_z[a].value() - z[a];
+    fn.Evaluate(lay.ad_z, lay.ad_out);
+    ga_.setZero(nz);
+    for (int k = 0; k < lay.nf; ++k) {
+      if (w[k] == 0.0) continue;
+      const auto& d = lay.ad_out[k].derivatives();
+      for (Eigen::Index b = 0; b < d.size(); ++b) ga_[b] += w[k] * d[b];
+    }
+    hz_.col(a) = (ga_ - g0_) / step;
+  }
+  // Symmetrise where both halves were differenced.
+  for (size_t p = 0; p < lay.hess_columns.size(); ++p) {
+    const int a = lay.hess_columns[p];
+    for (size_t q = 0; q < p; ++q) {
+      const int b = lay.hess_columns[q];
+      const double m = 0.5 * (hz_(a, b) + hz_(b, a));
+      hz_(a, b) = hz_(b, a) = m;
     }
   }
 }
@@ -523,7 +569,7 @@ void Collocation::WalkHessian(const double* v, double obj_factor,
     const double sigma = compute ? v[lay.var0] : 0.0;
     Eigen::Ref<Eigen::VectorXd> w = weights_.head(lay.nf);
     Eigen::Ref<Eigen::VectorXd> c = cross_weights_.head(lay.nf);
-    ocp::Ad2Vector out(lay.nf);
+    ocp::Ad2Vector out;  // sized only when used: nf Ad2 are large
     for (int j = 0; j < lay.points; ++j) {
       const int v0 = point_index(pi, j);
       if (compute) {
@@ -536,16 +582,21 @@ void Collocation::WalkHessian(const double* v, double obj_factor,
         w.head(lay.nx + 1) = sigma * c.head(lay.nx + 1);
         for (int k = 0; k < lay.ng; ++k)
           w[lay.nx + 1 + k] = lambda[path_row(pi, j) + k];
-        const Eigen::VectorXd z =
-            Eigen::Map<const Eigen::VectorXd>(v + v0, lay.nz);
-        fn.Evaluate(SeedAd2(z), out);
-        // Summed as matrices: Eigen's nested AutoDiff mis-sizes sums with
-        // constants (empty derivative vectors), so never add Ad2 outputs.
-        hz_.setZero(lay.nz, lay.nz);
-        for (int k = 0; k < lay.nf; ++k) {
-          if (w[k] == 0.0 || out[k].derivatives().size() == 0) continue;
-          HessianOf(out[k], lay.nz, hk_);
-          hz_ += w[k] * hk_;
+        if (hessian_mode_ == HessianMode::kDifferencedGradient) {
+          DifferencedHessian(lay, fn, v + v0, j, w);
+        } else {
+          const Eigen::VectorXd z =
+              Eigen::Map<const Eigen::VectorXd>(v + v0, lay.nz);
+          out.resize(lay.nf);
+          fn.Evaluate(SeedAd2(z), out);
+          // Summed as matrices: Eigen's nested AutoDiff mis-sizes sums with
+          // constants (empty derivative vectors), so never add Ad2 outputs.
+          hz_.setZero(lay.nz, lay.nz);
+          for (int k = 0; k < lay.nf; ++k) {
+            if (w[k] == 0.0 || out[k].derivatives().size() == 0) continue;
+            HessianOf(out[k], lay.nz, hk_);
+            hz_ += w[k] * hk_;
+          }
         }
       }
       for (const auto& [a, b] : lay.hess_pattern)

@@ -27,6 +27,15 @@ namespace vertiplan::transcription {
 // then the state linkages, then the duration rows.
 class Collocation {
  public:
+  // How HessianValues gets each point's second derivatives. kNestedAd: Ad2,
+  // exact. kDifferencedGradient: forward differences of the exact (Ad1)
+  // gradient of the point's Lagrangian term, symmetrised: one Ad1
+  // evaluation per variable of the point, for models whose Ad2 evaluation
+  // costs far more (relative error about 1e-7).
+  enum class HessianMode { kNestedAd, kDifferencedGradient };
+  void set_hessian_mode(HessianMode mode) { hessian_mode_ = mode; }
+  HessianMode hessian_mode() const { return hessian_mode_; }
+
   // The problem must outlive this object.
   std::string Setup(const CollocationProblem& problem,
                     const std::vector<PhaseMesh>& meshes,
@@ -94,9 +103,11 @@ class Collocation {
     std::vector<std::pair<int, int>>
         hess_pattern;                // (a, b), a >= b, union over outputs
     std::vector<int> cross_pattern;  // z columns of f and L
+    std::vector<int> hess_columns;   // z columns in hess_pattern
     // Cache of node values F (nf x points) and Jacobians (nf x nz*points).
     Eigen::MatrixXd F, J;
-    Eigen::VectorXd z, out;  // scratch of the double evaluations
+    Eigen::VectorXd z, out;       // scratch of the double evaluations
+    ocp::Ad1Vector ad_z, ad_out;  // scratch of the differenced Hessian
   };
 
   template <class Sink>
@@ -107,10 +118,15 @@ class Collocation {
   void EnsureValues(const double* v);
   void EnsureJacobians(const double* v);
   void ProbeSparsity(PhaseLayout& lay, const NodeFunctions& fn) const;
+  // hz_ = sum_k w_k d2 out_k / dz2 at point j of a phase, by differences.
+  void DifferencedHessian(PhaseLayout& lay, const NodeFunctions& fn,
+                          const double* z, int j,
+                          const Eigen::Ref<const Eigen::VectorXd>& w);
 
   const CollocationProblem* problem_ = nullptr;
   std::vector<PhaseMesh> meshes_;
   CollocationScheme scheme_ = CollocationScheme::kHermiteSimpson;
+  HessianMode hessian_mode_ = HessianMode::kNestedAd;
   std::vector<PhaseLayout> layout_;
   int num_vars_ = 0, num_cons_ = 0, dur0_ = 0;
   std::vector<int> link_row_;
@@ -121,6 +137,7 @@ class Collocation {
   // Scratch, sized in Setup.
   Eigen::VectorXd weights_, cross_weights_;
   Eigen::MatrixXd hz_, hk_;
+  Eigen::VectorXd g0_, ga_;
 };
 
 }  // namespace vertiplan::transcription

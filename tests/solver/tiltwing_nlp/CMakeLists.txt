@@ -5,3 +5,5 @@ vertiplan_add_gtest(NAME tiltwing_nlp_problem_test
 # Not a test: prints the VTOL optimisation results (docs/tiltwing.md).
 add_executable(tiltwing_vtol_report vtol_report.cc)
 target_link_libraries(tiltwing_vtol_report PRIVATE vertiplan_solver)
+vertiplan_add_gtest(NAME tiltwing_nlp_hessian_test
+  SOURCES vtol_hessian_test.cc LIBS vertiplan_solver)

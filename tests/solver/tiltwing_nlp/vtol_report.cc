@@ -2,7 +2,9 @@
 // certificate, timings.
 //   vtol_report takeoff|landing [straight] [X Y Z]
 // Environment: NINT = intervals per phase (comma list), PRINT = Ipopt print
-// level, EXACT = exact Hessian, NODC = no divide and conquer.
+// level, EXACT = exact Hessian ("pf": phases, full; default both), AD2 = the
+// exact Hessian by nested AD (default: differences of Ad1 gradients), NODC = no
+// divide and conquer.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +30,7 @@ int main(int argc, char** argv) {
     o.full_exact_hessian = std::strchr(s, 'f') != nullptr;
   }
   if (std::getenv("NODC")) o.divide_and_conquer = false;
+  if (std::getenv("AD2")) o.differenced_hessian = false;
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
                              : missions::VtolGuessKind::kFlown;
   missions::VtolResult r;
