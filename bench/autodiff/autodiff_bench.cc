@@ -5,6 +5,10 @@
 //   dynamic  Eigen::AutoDiffScalar<VectorXd> (heap-allocated derivative
 //            vectors: the baseline, the ocp::Ad1/Ad2 of before)
 //   ocp      ocp::Ad1 / ocp::Ad2 (solver/ocp/autodiff.h)
+// and the Hessian the NLP now uses (Collocation::kDifferencedGradient):
+// forward differences of 26 ocp::Ad1 gradients of sum_k lambda_k f_k.
+// Every evaluation uses a fresh input (the model remembers the loads of its
+// last input: repeating one would time the cache).
 // Times are medians over --samples samples of --reps evaluations each, per
 // evaluation; heap allocations are counted over one evaluation (this binary
 // interposes malloc to count them).
@@ -57,9 +61,19 @@ struct JacobianWork {
   Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(kNx, kN);
 };
 
+// Alternates the last control by 1e-12 so that no two consecutive
+// evaluations share an input.
+Eigen::VectorXd Fresh(const Eigen::VectorXd& z) {
+  static int flip = 0;
+  Eigen::VectorXd y = z;
+  y[kN - 1] += (++flip % 2) * 1e-12;
+  return y;
+}
+
 template <class S1>
-void Jacobian(const TiltwingModel& model, const Eigen::VectorXd& z,
+void Jacobian(const TiltwingModel& model, const Eigen::VectorXd& z_in,
               JacobianWork<S1>& w) {
+  const Eigen::VectorXd z = Fresh(z_in);
   for (int i = 0; i < kNx; ++i) w.x[i] = S1(z[i], kN, i);
   for (int i = 0; i < kNu; ++i) w.u[i] = S1(z[kNx + i], kN, kNx + i);
   model.Dynamics<S1>(w.x, w.u, w.p, w.f);
@@ -88,8 +102,9 @@ void SeedAd2(double value, int index, S2* s) {
 }
 
 template <class S2>
-void Hessian(const TiltwingModel& model, const Eigen::VectorXd& z,
+void Hessian(const TiltwingModel& model, const Eigen::VectorXd& z_in,
              HessianWork<S2>& w) {
+  const Eigen::VectorXd z = Fresh(z_in);
   for (int i = 0; i < kNx; ++i) SeedAd2(z[i], i, &w.x[i]);
   for (int i = 0; i < kNu; ++i) SeedAd2(z[kNx + i], kNx + i, &w.u[i]);
   model.Dynamics<S2>(w.x, w.u, w.p, w.f);
@@ -103,6 +118,27 @@ void Hessian(const TiltwingModel& model, const Eigen::VectorXd& z,
       }
     }
   }
+}
+
+// sum_k lambda_k H_k by forward differences of Ad1 gradients (as the NLP).
+struct DifferencedWork {
+  JacobianWork<vertiplan::ocp::Ad1> base, step;
+  Eigen::MatrixXd hess = Eigen::MatrixXd::Zero(kN, kN);
+  Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(kNx, 0.5, 1.5);
+};
+
+void DifferencedHessian(const TiltwingModel& model, const Eigen::VectorXd& z,
+                        DifferencedWork& w) {
+  Jacobian(model, z, w.base);
+  const Eigen::VectorXd g0 = w.base.jac.transpose() * w.lambda;
+  for (int a = 0; a < kN; ++a) {
+    Eigen::VectorXd za = z;
+    const double h = 1.5e-8 * std::max(1.0, std::abs(z[a]));
+    za[a] += h;
+    Jacobian(model, za, w.step);
+    w.hess.col(a) = (w.step.jac.transpose() * w.lambda - g0) / (za[a] - z[a]);
+  }
+  w.hess = 0.5 * (w.hess + w.hess.transpose()).eval();
 }
 
 double Median(std::vector<double> v) {
@@ -165,6 +201,11 @@ int main(int argc, char** argv) {
   const int hreps = std::max(1, reps / 20);
   const Timing thd = Measure([&] { Hessian(model, z, hd); }, samples, hreps);
   const Timing tho = Measure([&] { Hessian(model, z, ho); }, samples, hreps);
+  DifferencedWork hf;
+  const Timing thf =
+      Measure([&] { DifferencedHessian(model, z, hf); }, samples, hreps);
+  const double hfrel =
+      (hf.hess - ho.hess).norm() / std::max(1e-300, ho.hess.norm());
   // Same numbers from both scalar types (the bench checks its own work).
   const double djac = (jd.jac - jo.jac).cwiseAbs().maxCoeff();
   const double dhess = (hd.hess - ho.hess).cwiseAbs().maxCoeff();
@@ -181,6 +222,12 @@ int main(int argc, char** argv) {
               thd.median_us, thd.allocations, 1.0);
   std::printf("%-10s %-8s %12.2f %12ld %8.2f\n", "hessian", "ocp",
               tho.median_us, tho.allocations, tho.median_us / thd.median_us);
+  std::printf("%-10s %-8s %12.2f %12ld %8.2f\n", "hessian", "differ.",
+              thf.median_us, thf.allocations, thf.median_us / thd.median_us);
   std::printf("max |difference|: jacobian %.3g, hessian %.3g\n", djac, dhess);
-  return djac == 0.0 && dhess == 0.0 ? 0 : 1;
+  std::printf(
+      "differenced hessian: relative Frobenius error %.3g, %.1fx faster"
+      " than ocp Ad2\n",
+      hfrel, tho.median_us / thf.median_us);
+  return djac == 0.0 && dhess == 0.0 && hfrel < 1e-5 ? 0 : 1;
 }

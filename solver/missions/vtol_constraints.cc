@@ -213,20 +213,38 @@ void TiltwingPathConstraint::Evaluate(const ocp::Ad2Vector& x,
   Eval<ocp::Ad2>(x, u, g);
 }
 
+template <class S, class X, class U>
+S TiltwingElectricPower::Eval(const X& x, const U& u) const {
+  S out = model_->template SharedLoads<S>(x, u).electric_power;
+  if (rate_weight_w_ > 0.0) {
+    for (int i = 0; i < models::kNumActuators; ++i) {
+      const S r = S(u[i]) / rate_scale_[i];
+      out = out + rate_weight_w_ * (r * r);
+    }
+  }
+  if (body_rate_weight_w_ > 0.0) {
+    for (int i = models::kP; i <= models::kR; ++i) {
+      const S r = S(x[i]) / 0.2;
+      out = out + body_rate_weight_w_ * (r * r);
+    }
+  }
+  return out;
+}
+
 double TiltwingElectricPower::Evaluate(ocp::ConstVectorRef x,
                                        ocp::ConstVectorRef u,
                                        ocp::ConstVectorRef /*p*/) const {
-  return model_->SharedLoads<double>(x, u).electric_power;
+  return Eval<double>(x, u);
 }
 ocp::Ad1 TiltwingElectricPower::Evaluate(const ocp::Ad1Vector& x,
                                          const ocp::Ad1Vector& u,
                                          const ocp::Ad1Vector& /*p*/) const {
-  return model_->SharedLoads<ocp::Ad1>(x, u).electric_power;
+  return Eval<ocp::Ad1>(x, u);
 }
 ocp::Ad2 TiltwingElectricPower::Evaluate(const ocp::Ad2Vector& x,
                                          const ocp::Ad2Vector& u,
                                          const ocp::Ad2Vector& /*p*/) const {
-  return model_->SharedLoads<ocp::Ad2>(x, u).electric_power;
+  return Eval<ocp::Ad2>(x, u);
 }
 
 template double VtolSurfaceFloor<double>(const VtolProcedureVolume&,

@@ -83,12 +83,24 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
 };
 
 // Running cost: the electric power P_el (W), so the phase cost is the
-// electric energy in J.
+// electric energy in J, plus rate_weight_w * sum_i (rate_i / rate_scale_i)^2
+// on the actuator rates (the controls). Without that term a coarse
+// Hermite-Simpson mesh lets the rates alternate between mesh points and
+// midpoints (the rotor spin-up torque and I_P dw/dt in P_el are linear in
+// them), which the quadrature rewards and no flight reproduces. Likewise
+// body_rate_weight_w * sum (p, q, r / 0.2 rad/s)^2: the lateral states cost
+// next to no energy, and on a coarse mesh they otherwise swing between the
+// Table 4 bounds from node to node.
 class TiltwingElectricPower final : public ocp::RunningCost {
  public:
   explicit TiltwingElectricPower(
-      std::shared_ptr<const models::TiltwingModel> model)
-      : model_(std::move(model)) {}
+      std::shared_ptr<const models::TiltwingModel> model,
+      double rate_weight_w = 0.0, Eigen::VectorXd rate_scale = {},
+      double body_rate_weight_w = 0.0)
+      : model_(std::move(model)),
+        rate_weight_w_(rate_weight_w),
+        rate_scale_(std::move(rate_scale)),
+        body_rate_weight_w_(body_rate_weight_w) {}
   double Evaluate(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                   ocp::ConstVectorRef p) const override;
   ocp::Ad1 Evaluate(const ocp::Ad1Vector& x, const ocp::Ad1Vector& u,
@@ -97,7 +109,12 @@ class TiltwingElectricPower final : public ocp::RunningCost {
                     const ocp::Ad2Vector& p) const override;
 
  private:
+  template <class S, class X, class U>
+  S Eval(const X& x, const U& u) const;
   std::shared_ptr<const models::TiltwingModel> model_;
+  double rate_weight_w_;
+  Eigen::VectorXd rate_scale_;
+  double body_rate_weight_w_;
 };
 
 }  // namespace vertiplan::missions

@@ -28,10 +28,14 @@ struct VtolMission {
 };
 
 // The full multi-phase problem (objective: electric energy, free
-// durations). `model` must outlive the problem.
+// durations; plus rate_penalty_w (W) times the summed squared scaled
+// actuator rates and body_rate_penalty_w times the body rates', see
+// TiltwingElectricPower). `model` must outlive the
+// problem.
 ocp::MultiPhaseProblem BuildVtolProblem(
     const VtolMission& mission,
-    std::shared_ptr<const models::TiltwingModel> model);
+    std::shared_ptr<const models::TiltwingModel> model,
+    double rate_penalty_w = 0.0, double body_rate_penalty_w = 0.0);
 
 // Piecewise-linear straight line per phase between the given end states
 // (phase p from ends[p] to ends[p + 1]), controls zero: the baseline guess.

@@ -25,7 +25,8 @@ Eigen::VectorXd VtolControlScale() {
 ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
-                         const VtolPhaseDefinition& def) {
+                         const VtolPhaseDefinition& def, double rate_penalty_w,
+                         double body_rate_penalty_w) {
   namespace m = models;
   ocp::Phase ph;
   ph.name = def.name;
@@ -75,7 +76,8 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
   }
   ph.nonconvex_constraints.push_back(std::make_shared<TiltwingPathConstraint>(
       model, limits, volume, def.rows));
-  ph.running_cost = std::make_shared<TiltwingElectricPower>(model);
+  ph.running_cost = std::make_shared<TiltwingElectricPower>(
+      model, rate_penalty_w, VtolControlScale(), body_rate_penalty_w);
   ph.state_scale = VtolStateScaleFloor();
   ph.control_scale = VtolControlScale();
   ph.duration_scale = std::max(1.0, def.duration.guess);

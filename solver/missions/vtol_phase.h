@@ -38,10 +38,14 @@ struct VtolPhaseDefinition {
 // bounds (body velocity, rates, attitude), Table 5 actuator positions and
 // rates, Z <= 0 (ground), and the TiltwingPathConstraint rows. Initial
 // condition free; the caller sets it.
+// rate_penalty_w: see TiltwingElectricPower (rates scaled by
+// VtolControlScale()).
 ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
-                         const VtolPhaseDefinition& def);
+                         const VtolPhaseDefinition& def,
+                         double rate_penalty_w = 0.0,
+                         double body_rate_penalty_w = 0.0);
 
 // Characteristic magnitudes per state (floors for the scales taken from a
 // guess) and per control.

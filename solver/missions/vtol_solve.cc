@@ -112,6 +112,10 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   if (phase_max_iterations < 1) return "phase_max_iterations: must be >= 1";
   if (full_max_iterations < 1) return "full_max_iterations: must be >= 1";
   if (!(penalty_weight > 0)) return "penalty_weight: must be > 0";
+  if (!(rate_penalty_w >= 0)) return "rate_penalty_w: must be >= 0";
+  if (!(body_rate_penalty_w >= 0)) {
+    return "body_rate_penalty_w: must be >= 0";
+  }
   if (print_level < 0 || print_level > 12) {
     return "print_level: must be in [0, 12]";
   }
@@ -145,7 +149,8 @@ VtolResult SolveVtolMission(const VtolMission& mission,
     }
     auto model = std::make_shared<const m::TiltwingModel>(mission.vehicle);
     out.guess_energy_j = GuessEnergy(*model, guesses);
-    ocp::MultiPhaseProblem full = BuildVtolProblem(mission, model);
+    ocp::MultiPhaseProblem full = BuildVtolProblem(
+        mission, model, options.rate_penalty_w, options.body_rate_penalty_w);
     ScaleFromGuess(guesses, &full);
     std::vector<int> intervals = options.intervals;
     if (intervals.empty()) intervals.assign(np, 12);

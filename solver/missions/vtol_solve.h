@@ -26,6 +26,11 @@ struct VtolSolveOptions {
   int phase_max_iterations = 400;
   int full_max_iterations = 800;
   double penalty_weight = 1e6;  // J per (violation / scale)^2
+  // W per (actuator rate / scale)^2 added to P_el (TiltwingElectricPower):
+  // keeps the rates from alternating between mesh points and midpoints.
+  // The reported energies are P_el alone.
+  double rate_penalty_w = 2000.0;
+  double body_rate_penalty_w = 1000.0;  // W per (body rate / 0.2 rad/s)^2
   // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
   // measured not to converge on these problems.
   bool phase_exact_hessian = true;

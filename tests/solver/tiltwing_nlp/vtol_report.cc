@@ -31,6 +31,11 @@ int main(int argc, char** argv) {
   }
   if (std::getenv("NODC")) o.divide_and_conquer = false;
   if (std::getenv("AD2")) o.differenced_hessian = false;
+  if (const char* s = std::getenv("RATEW")) o.rate_penalty_w = std::atof(s);
+  if (const char* s = std::getenv("BODYW"))
+    o.body_rate_penalty_w = std::atof(s);
+  if (const char* s = std::getenv("PHASEIT"))
+    o.phase_max_iterations = std::atoi(s);
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
                              : missions::VtolGuessKind::kFlown;
   missions::VtolResult r;
@@ -68,6 +73,29 @@ int main(int argc, char** argv) {
   }
   std::printf("total %.4f MJ (guess %.4f MJ)\n", r.energy_j / 1e6,
               r.guess_energy_j / 1e6);
+  if (const char* path = std::getenv("DUMP")) {
+    // Mesh points (Hermite-Simpson midpoint controls in u_mid): t, x, u.
+    if (FILE* f = std::fopen(path, "w")) {
+      for (int p = 0; p < r.trajectory.num_phases(); ++p) {
+        const auto& ph = r.trajectory.phases[p];
+        for (int k = 0; k < ph.num_nodes(); ++k) {
+          std::fprintf(f, "%d %.4f", p, ph.t[k]);
+          for (int i = 0; i < ph.x.rows(); ++i)
+            std::fprintf(f, " %.5g", ph.x(i, k));
+          for (int i = 0; i < ph.u.rows(); ++i)
+            std::fprintf(f, " %.5g", ph.u(i, k));
+          for (int i = 0; i < ph.u.rows(); ++i) {
+            std::fprintf(f, " %.5g",
+                         k + 1 < ph.num_nodes() && ph.u_mid.cols() > k
+                             ? ph.u_mid(i, k)
+                             : 0.0);
+          }
+          std::fprintf(f, "\n");
+        }
+      }
+      std::fclose(f);
+    }
+  }
   const auto& c = r.certificate;
   std::printf(
       "certificate %s: defect %.3g (%s), violation %.3g (%s), volume "
