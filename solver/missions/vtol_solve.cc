@@ -69,6 +69,7 @@ nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
   so.settings.print_level = o.print_level;
   so.settings.exact_hessian = exact;
   so.settings.differenced_hessian = o.differenced_hessian;
+  so.settings.mu_strategy = o.mu_strategy;
   so.settings.cancel = o.cancel;
   so.settings.deadline = o.deadline;
   so.refine = false;
@@ -112,6 +113,10 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   if (phase_max_iterations < 1) return "phase_max_iterations: must be >= 1";
   if (full_max_iterations < 1) return "full_max_iterations: must be >= 1";
   if (!(penalty_weight > 0)) return "penalty_weight: must be > 0";
+  if (refine_passes < 0 || refine_passes > 10) {
+    return "refine_passes: must be in [0, 10]";
+  }
+  if (!(mesh_tolerance > 0)) return "mesh_tolerance: must be > 0";
   if (!(rate_penalty_w >= 0)) return "rate_penalty_w: must be >= 0";
   if (!(body_rate_penalty_w >= 0)) {
     return "body_rate_penalty_w: must be >= 0";
@@ -247,12 +252,19 @@ VtolResult SolveVtolMission(const VtolMission& mission,
         options, options.full_tolerance, options.full_max_iterations,
         options.full_exact_hessian, intervals);
     so.near_solution = near;
+    if (options.refine_passes > 0) {
+      so.refine = true;
+      so.mesh.max_passes = options.refine_passes + 1;
+      so.mesh.tolerance = options.mesh_tolerance;
+    }
     nlp::OcpSolveResult r = nlp::SolveOcp(full, start_guess, so);
     out.times.full_s = Seconds(t_full);
     VtolStage stage;
     stage.name = "full";
     stage.status = r.refinement.final.status;
-    stage.iterations = r.refinement.final.iterations;
+    // All passes when the mesh is refined (the certificate judges the mesh).
+    stage.iterations =
+        std::max(r.refinement.total_iterations, r.refinement.final.iterations);
     stage.objective = r.refinement.final.objective;
     stage.seconds = out.times.full_s;
     stage.variables = r.refinement.final.num_variables;

@@ -21,7 +21,13 @@ namespace vertiplan::missions {
 struct VtolSolveOptions {
   std::vector<int> intervals;      // per phase; empty: 12 each
   bool divide_and_conquer = true;  // false: full problem from the guess
-  double phase_tolerance = 1e-3;   // Ipopt tol and constr_viol_tol
+  // Mesh refinement of the full solve (nlp::SolveWithMeshRefinement):
+  // up to this many re-solves on meshes split where the interval
+  // re-integration error exceeds mesh_tolerance (relative to 1 + max|x|).
+  // 0: the fixed uniform mesh.
+  int refine_passes = 0;
+  double mesh_tolerance = 1e-3;
+  double phase_tolerance = 1e-3;  // Ipopt tol and constr_viol_tol
   double full_tolerance = 1e-5;
   int phase_max_iterations = 400;
   int full_max_iterations = 800;
@@ -39,6 +45,7 @@ struct VtolSolveOptions {
   // or by nested AD (false; the tilt-wing loads on Ad2 cost about 100x their
   // Ad1 Jacobian).
   bool differenced_hessian = true;
+  std::string mu_strategy = "adaptive";  // Ipopt's, every stage
   int print_level = 0;
   std::function<bool()> cancel;
   std::optional<std::chrono::steady_clock::time_point> deadline;

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   if (std::getenv("NODC")) o.divide_and_conquer = false;
   if (std::getenv("AD2")) o.differenced_hessian = false;
   if (const char* s = std::getenv("RATEW")) o.rate_penalty_w = std::atof(s);
+  if (const char* s = std::getenv("MU")) o.mu_strategy = s;
+  if (const char* s = std::getenv("REFINE")) o.refine_passes = std::atoi(s);
+  if (const char* s = std::getenv("MESHTOL")) o.mesh_tolerance = std::atof(s);
   if (const char* s = std::getenv("BODYW"))
     o.body_rate_penalty_w = std::atof(s);
   if (const char* s = std::getenv("PHASEIT"))
@@ -70,6 +73,12 @@ int main(int argc, char** argv) {
         p.name.c_str(), p.t0_s, p.tf_s, p.duration_s(), p.energy_kwh(),
         p.energy_j / 1e6, p.energy_flown_j / 1e6, p.average_power_w / 1e3,
         p.peak_power_w / 1e3, p.max_wing_alpha_rad * 57.2958, p.stall_seconds);
+  }
+  if (r.trajectory.num_phases() > 0) {
+    std::printf("intervals:");
+    for (const auto& ph : r.trajectory.phases)
+      std::printf(" %d", ph.num_nodes() - 1);
+    std::printf("\n");
   }
   std::printf("total %.4f MJ (guess %.4f MJ)\n", r.energy_j / 1e6,
               r.guess_energy_j / 1e6);
