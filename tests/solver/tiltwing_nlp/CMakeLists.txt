@@ -7,3 +7,7 @@ add_executable(tiltwing_vtol_report vtol_report.cc)
 target_link_libraries(tiltwing_vtol_report PRIVATE vertiplan_solver)
 vertiplan_add_gtest(NAME tiltwing_nlp_hessian_test
   SOURCES vtol_hessian_test.cc LIBS vertiplan_solver)
+# The landing end to end on a coarse mesh: about a minute.
+vertiplan_add_gtest(NAME tiltwing_nlp_regression_test
+  SOURCES vtol_regression_test.cc LIBS vertiplan_solver
+  LABELS slow TIMEOUT 900)

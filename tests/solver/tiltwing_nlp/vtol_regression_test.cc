@@ -1,0 +1,56 @@
+// Regression of the VTOL landing from its INDI-flown guess on a coarse
+// mesh (the divide and conquer of docs/tiltwing.md, differenced exact
+// Hessian): the full problem converges, and its energy and phase times stay
+// at the measured values. The energies are checked against P_el
+// re-integrated along the flown states (the certificate's second
+// quadrature). On these meshes the certificate's interval re-integration
+// fails (the intervals are seconds long against the attitude dynamics);
+// docs/tiltwing.md gives the refined, finer-mesh figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solver/missions/vtol_landing.h"
+#include "solver/missions/vtol_takeoff.h"
+
+namespace vertiplan::missions {
+namespace {
+
+void ExpectConvergedNear(const VtolResult& r, double energy_mj,
+                         const std::vector<double>& durations_s) {
+  ASSERT_TRUE(HasTrajectory(r.status)) << r.message;
+  ASSERT_FALSE(r.stages.empty());
+  const VtolStage& full = r.stages.back();
+  EXPECT_EQ(full.name, "full");
+  EXPECT_TRUE(nlp::IsSolved(full.status)) << nlp::ToString(full.status);
+  ASSERT_EQ(r.phases.size(), durations_s.size());
+  // Energy: 10 % band around the measured optimum of this mesh.
+  EXPECT_NEAR(r.energy_j / 1e6, energy_mj, 0.1 * energy_mj);
+  double flown = 0.0;
+  for (size_t p = 0; p < r.phases.size(); ++p) {
+    const VtolPhaseStats& s = r.phases[p];
+    EXPECT_NEAR(s.duration_s(), durations_s[p], 0.15 * durations_s[p] + 0.5)
+        << s.name;
+    flown += s.energy_flown_j;
+    EXPECT_GT(s.peak_power_w, s.average_power_w) << s.name;
+  }
+  // The NLP quadrature against the re-integrated flown states.
+  EXPECT_NEAR(flown, r.energy_j, 0.1 * r.energy_j);
+  // Well below the flown guess (the INDI flights are not optimal).
+  EXPECT_LT(r.energy_j, 0.8 * r.guess_energy_j);
+  // End conditions met on the plan.
+  EXPECT_LT(r.certificate.max_end_violation, 1e-3) << r.certificate.worst_end;
+}
+
+TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
+  VtolSolveOptions o;
+  o.intervals = {8, 8};
+  const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
+  // Measured: 2.32 MJ (approach 0.78, landing 1.54) in 26.6 + 13.2 s.
+  ExpectConvergedNear(r, 2.32, {26.6, 13.2});
+  // Through the conversion the blown wing flies beyond stall (paper, 5.2).
+  EXPECT_GT(r.phases[0].stall_seconds, 1.0);
+}
+
+}  // namespace
+}  // namespace vertiplan::missions
