@@ -119,7 +119,7 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
              &c.worst_violation);
       }
       if (rows) {
-        rows->Evaluate(x, u, empty, g);
+        rows->EvaluateCertified(x, u, g);
         for (int i = 0; i < g.size(); ++i) {
           take(std::max({glo[i] - g[i], g[i] - ghi[i], 0.0}),
                at + rows->RowName(i), &c.max_violation, &c.worst_violation);

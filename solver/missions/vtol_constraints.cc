@@ -147,7 +147,8 @@ std::string TiltwingPathConstraint::RowName(int i) const {
 }
 
 template <class S, class X, class U, class G>
-void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g) const {
+void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g,
+                                  bool backoff) const {
   using std::sqrt;
   namespace m = models;
   const models::TiltwingLoads<S>& loads = model_->template SharedLoads<S>(x, u);
@@ -186,12 +187,22 @@ void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g) const {
     if (zr) g[r++] = zd / 10.0;
   }
   const S h = -S(x[m::kZ]);
+  const double b = backoff ? shape_.backoff_m : 0.0;
+  auto clearance = [&](const S& floor) {
+    return S(h - floor - b * floor / (floor + volume_.h1_m)) / 10.0;
+  };
   if (rows_.surface) {
-    g[r++] = (h - VtolSurfaceFloor<S>(volume_, shape_, S(x[m::kX]))) / 10.0;
+    g[r++] = clearance(VtolSurfaceFloor<S>(volume_, shape_, S(x[m::kX])));
   }
   if (rows_.lateral) {
-    g[r++] = (h - VtolLateralFloor<S>(volume_, shape_, S(x[m::kY]))) / 10.0;
+    g[r++] = clearance(VtolLateralFloor<S>(volume_, shape_, S(x[m::kY])));
   }
+}
+
+void TiltwingPathConstraint::EvaluateCertified(ocp::ConstVectorRef x,
+                                               ocp::ConstVectorRef u,
+                                               ocp::VectorRef g) const {
+  Eval<double>(x, u, g, false);
 }
 
 void TiltwingPathConstraint::Evaluate(ocp::ConstVectorRef x,

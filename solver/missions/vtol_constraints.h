@@ -35,6 +35,12 @@ struct VtolVolumeShape {
   double corner_m = 0.4;
   double margin_m = 1.2;
   double step_run_m = 0.3;  // the step 0 -> h1 at D is a ramp of this run
+  // The NLP's volume rows ask for h - F >= b F / (F + h1) (F the floor: no
+  // back-off on the pad, b/2 at h1, nearly b on the surfaces) at the
+  // collocation points, so that the flown path between them keeps
+  // h - F >= 0, which the certificate checks: on the 3.4:1 wall between D
+  // and 2D a few decimetres in x are a metre in h.
+  double backoff_m = 1.0;
 };
 template <class S>
 S VtolSurfaceFloor(const VtolProcedureVolume& v, const VtolVolumeShape& sh,
@@ -68,10 +74,13 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
 
   // Name of row i (for certificates).
   std::string RowName(int i) const;
+  // The rows without the volume back-off (what the certificate checks).
+  void EvaluateCertified(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
+                         ocp::VectorRef g) const;
 
  private:
   template <class S, class X, class U, class G>
-  void Eval(const X& x, const U& u, G& g) const;
+  void Eval(const X& x, const U& u, G& g, bool backoff = true) const;
 
   std::shared_ptr<const models::TiltwingModel> model_;
   models::TiltwingLimits limits_;
