@@ -134,7 +134,7 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
         vol = std::max(vol, LateralExcess(mission.volume, x[m::kY], h));
       }
       take(vol, at + "procedure volume", &c.max_volume_violation_m,
-           &c.worst_violation);
+           &c.worst_volume);
       const m::TiltwingLoads<double> loads = model.Loads<double>(x, u);
       st.peak_power_w = std::max(st.peak_power_w, loads.electric_power);
       double blown = 0.0;
@@ -244,9 +244,10 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
   const double vol_rel = c.max_volume_violation_m / 10.0;
   if (!(std::max(c.max_violation, vol_rel) <= opt.violation_tolerance)) {
     pass = false;
-    os << "constraint " << c.worst_violation << " violated by "
-       << std::max(c.max_violation, vol_rel) << " > " << opt.violation_tolerance
-       << "; ";
+    os << "constraint "
+       << (c.max_violation >= vol_rel ? c.worst_violation : c.worst_volume)
+       << " violated by " << std::max(c.max_violation, vol_rel) << " > "
+       << opt.violation_tolerance << "; ";
   }
   if (!(c.max_end_violation <= opt.violation_tolerance)) {
     pass = false;

@@ -47,7 +47,8 @@ struct VtolCertificate {
   double max_violation = 0.0;  // relative
   std::string worst_violation;
   double max_volume_violation_m = 0.0;  // sharp volume, metres
-  double max_end_violation = 0.0;       // end conditions, relative
+  std::string worst_volume;
+  double max_end_violation = 0.0;  // end conditions, relative
   std::string worst_end;
   double stall_alpha_rad = 0.0;  // the polar's CL maximum
   int dense_points = 0;
