@@ -63,9 +63,11 @@ struct JacobianWork {
 
 // Alternates the last control by 1e-12 so that no two consecutive
 // evaluations share an input.
-Eigen::VectorXd Fresh(const Eigen::VectorXd& z) {
+// (A static buffer: the allocation counts are the derivatives' own.)
+const Eigen::VectorXd& Fresh(const Eigen::VectorXd& z) {
   static int flip = 0;
-  Eigen::VectorXd y = z;
+  static Eigen::VectorXd y(kN);
+  y = z;
   y[kN - 1] += (++flip % 2) * 1e-12;
   return y;
 }
@@ -73,7 +75,7 @@ Eigen::VectorXd Fresh(const Eigen::VectorXd& z) {
 template <class S1>
 void Jacobian(const TiltwingModel& model, const Eigen::VectorXd& z_in,
               JacobianWork<S1>& w) {
-  const Eigen::VectorXd z = Fresh(z_in);
+  const Eigen::VectorXd& z = Fresh(z_in);
   for (int i = 0; i < kNx; ++i) w.x[i] = S1(z[i], kN, i);
   for (int i = 0; i < kNu; ++i) w.u[i] = S1(z[kNx + i], kN, kNx + i);
   model.Dynamics<S1>(w.x, w.u, w.p, w.f);
@@ -104,7 +106,7 @@ void SeedAd2(double value, int index, S2* s) {
 template <class S2>
 void Hessian(const TiltwingModel& model, const Eigen::VectorXd& z_in,
              HessianWork<S2>& w) {
-  const Eigen::VectorXd z = Fresh(z_in);
+  const Eigen::VectorXd& z = Fresh(z_in);
   for (int i = 0; i < kNx; ++i) SeedAd2(z[i], i, &w.x[i]);
   for (int i = 0; i < kNu; ++i) SeedAd2(z[kNx + i], kNx + i, &w.u[i]);
   model.Dynamics<S2>(w.x, w.u, w.p, w.f);

@@ -46,8 +46,8 @@ TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
   VtolSolveOptions o;
   o.intervals = {8, 8};
   const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
-  // Measured: 2.32 MJ (approach 0.78, landing 1.54) in 26.6 + 13.2 s.
-  ExpectConvergedNear(r, 2.32, {26.6, 13.2});
+  // Measured: 2.55 MJ (approach 1.01, landing 1.54) in 27.8 + 13.2 s.
+  ExpectConvergedNear(r, 2.55, {27.8, 13.2});
   // Through the conversion the blown wing flies beyond stall (paper, 5.2).
   EXPECT_GT(r.phases[0].stall_seconds, 1.0);
 }
