@@ -147,10 +147,11 @@ std::string TiltwingPathConstraint::RowName(int i) const {
 }
 
 template <class S, class X, class U, class G>
-void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g) const {
+void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g,
+                                  bool backoff) const {
   using std::sqrt;
   namespace m = models;
-  const models::TiltwingLoads<S> loads = model_->template Loads<S>(x, u);
+  const models::TiltwingLoads<S>& loads = model_->template SharedLoads<S>(x, u);
   const auto& par = model_->parameters();
   const double mg = par.mass_kg * par.gravity_mps2;
   g[0] = loads.force.x / mg;
@@ -186,12 +187,22 @@ void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g) const {
     if (zr) g[r++] = zd / 10.0;
   }
   const S h = -S(x[m::kZ]);
+  const double b = backoff ? shape_.backoff_m : 0.0;
+  auto clearance = [&](const S& floor) {
+    return S(h - floor - b * floor / (floor + volume_.h1_m)) / 10.0;
+  };
   if (rows_.surface) {
-    g[r++] = (h - VtolSurfaceFloor<S>(volume_, shape_, S(x[m::kX]))) / 10.0;
+    g[r++] = clearance(VtolSurfaceFloor<S>(volume_, shape_, S(x[m::kX])));
   }
   if (rows_.lateral) {
-    g[r++] = (h - VtolLateralFloor<S>(volume_, shape_, S(x[m::kY]))) / 10.0;
+    g[r++] = clearance(VtolLateralFloor<S>(volume_, shape_, S(x[m::kY])));
   }
+}
+
+void TiltwingPathConstraint::EvaluateCertified(ocp::ConstVectorRef x,
+                                               ocp::ConstVectorRef u,
+                                               ocp::VectorRef g) const {
+  Eval<double>(x, u, g, false);
 }
 
 void TiltwingPathConstraint::Evaluate(ocp::ConstVectorRef x,
@@ -213,20 +224,38 @@ void TiltwingPathConstraint::Evaluate(const ocp::Ad2Vector& x,
   Eval<ocp::Ad2>(x, u, g);
 }
 
+template <class S, class X, class U>
+S TiltwingElectricPower::Eval(const X& x, const U& u) const {
+  S out = model_->template SharedLoads<S>(x, u).electric_power;
+  if (rate_weight_w_ > 0.0) {
+    for (int i = 0; i < models::kNumActuators; ++i) {
+      const S r = S(u[i]) / rate_scale_[i];
+      out = out + rate_weight_w_ * (r * r);
+    }
+  }
+  if (body_rate_weight_w_ > 0.0) {
+    for (int i = models::kP; i <= models::kR; ++i) {
+      const S r = S(x[i]) / 0.2;
+      out = out + body_rate_weight_w_ * (r * r);
+    }
+  }
+  return out;
+}
+
 double TiltwingElectricPower::Evaluate(ocp::ConstVectorRef x,
                                        ocp::ConstVectorRef u,
                                        ocp::ConstVectorRef /*p*/) const {
-  return model_->Loads<double>(x, u).electric_power;
+  return Eval<double>(x, u);
 }
 ocp::Ad1 TiltwingElectricPower::Evaluate(const ocp::Ad1Vector& x,
                                          const ocp::Ad1Vector& u,
                                          const ocp::Ad1Vector& /*p*/) const {
-  return model_->Loads<ocp::Ad1>(x, u).electric_power;
+  return Eval<ocp::Ad1>(x, u);
 }
 ocp::Ad2 TiltwingElectricPower::Evaluate(const ocp::Ad2Vector& x,
                                          const ocp::Ad2Vector& u,
                                          const ocp::Ad2Vector& /*p*/) const {
-  return model_->Loads<ocp::Ad2>(x, u).electric_power;
+  return Eval<ocp::Ad2>(x, u);
 }
 
 template double VtolSurfaceFloor<double>(const VtolProcedureVolume&,

@@ -35,6 +35,12 @@ struct VtolVolumeShape {
   double corner_m = 0.4;
   double margin_m = 1.2;
   double step_run_m = 0.3;  // the step 0 -> h1 at D is a ramp of this run
+  // The NLP's volume rows ask for h - F >= b F / (F + h1) (F the floor: no
+  // back-off on the pad, b/2 at h1, nearly b on the surfaces) at the
+  // collocation points, so that the flown path between them keeps
+  // h - F >= 0, which the certificate checks: on the 3.4:1 wall between D
+  // and 2D a few decimetres in x are a metre in h.
+  double backoff_m = 1.0;
 };
 template <class S>
 S VtolSurfaceFloor(const VtolProcedureVolume& v, const VtolVolumeShape& sh,
@@ -68,10 +74,13 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
 
   // Name of row i (for certificates).
   std::string RowName(int i) const;
+  // The rows without the volume back-off (what the certificate checks).
+  void EvaluateCertified(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
+                         ocp::VectorRef g) const;
 
  private:
   template <class S, class X, class U, class G>
-  void Eval(const X& x, const U& u, G& g) const;
+  void Eval(const X& x, const U& u, G& g, bool backoff = true) const;
 
   std::shared_ptr<const models::TiltwingModel> model_;
   models::TiltwingLimits limits_;
@@ -83,12 +92,24 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
 };
 
 // Running cost: the electric power P_el (W), so the phase cost is the
-// electric energy in J.
+// electric energy in J, plus rate_weight_w * sum_i (rate_i / rate_scale_i)^2
+// on the actuator rates (the controls). Without that term a coarse
+// Hermite-Simpson mesh lets the rates alternate between mesh points and
+// midpoints (the rotor spin-up torque and I_P dw/dt in P_el are linear in
+// them), which the quadrature rewards and no flight reproduces. Likewise
+// body_rate_weight_w * sum (p, q, r / 0.2 rad/s)^2: the lateral states cost
+// next to no energy, and on a coarse mesh they otherwise swing between the
+// Table 4 bounds from node to node.
 class TiltwingElectricPower final : public ocp::RunningCost {
  public:
   explicit TiltwingElectricPower(
-      std::shared_ptr<const models::TiltwingModel> model)
-      : model_(std::move(model)) {}
+      std::shared_ptr<const models::TiltwingModel> model,
+      double rate_weight_w = 0.0, Eigen::VectorXd rate_scale = {},
+      double body_rate_weight_w = 0.0)
+      : model_(std::move(model)),
+        rate_weight_w_(rate_weight_w),
+        rate_scale_(std::move(rate_scale)),
+        body_rate_weight_w_(body_rate_weight_w) {}
   double Evaluate(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                   ocp::ConstVectorRef p) const override;
   ocp::Ad1 Evaluate(const ocp::Ad1Vector& x, const ocp::Ad1Vector& u,
@@ -97,7 +118,12 @@ class TiltwingElectricPower final : public ocp::RunningCost {
                     const ocp::Ad2Vector& p) const override;
 
  private:
+  template <class S, class X, class U>
+  S Eval(const X& x, const U& u) const;
   std::shared_ptr<const models::TiltwingModel> model_;
+  double rate_weight_w_;
+  Eigen::VectorXd rate_scale_;
+  double body_rate_weight_w_;
 };
 
 }  // namespace vertiplan::missions

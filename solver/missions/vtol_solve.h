@@ -21,17 +21,31 @@ namespace vertiplan::missions {
 struct VtolSolveOptions {
   std::vector<int> intervals;      // per phase; empty: 12 each
   bool divide_and_conquer = true;  // false: full problem from the guess
-  double phase_tolerance = 1e-3;   // Ipopt tol and constr_viol_tol
+  // Mesh refinement of the full solve (nlp::SolveWithMeshRefinement):
+  // up to this many re-solves on meshes split where the interval
+  // re-integration error exceeds mesh_tolerance (relative to 1 + max|x|).
+  // 0: the fixed uniform mesh.
+  int refine_passes = 0;
+  double mesh_tolerance = 1e-3;
+  double phase_tolerance = 1e-3;  // Ipopt tol and constr_viol_tol
   double full_tolerance = 1e-5;
   int phase_max_iterations = 400;
   int full_max_iterations = 800;
   double penalty_weight = 1e6;  // J per (violation / scale)^2
-  // Exact (nested-AD) Hessian or L-BFGS, per stage: the tilt-wing loads on
-  // Ad2 cost about 100x their Ad1 Jacobian, so the loose phase solves use
-  // L-BFGS and the tight full solve, started near its solution, the exact
-  // Hessian.
-  bool phase_exact_hessian = false;
+  // W per (actuator rate / scale)^2 added to P_el (TiltwingElectricPower):
+  // keeps the rates from alternating between mesh points and midpoints.
+  // The reported energies are P_el alone.
+  double rate_penalty_w = 2000.0;
+  double body_rate_penalty_w = 1000.0;  // W per (body rate / 0.2 rad/s)^2
+  // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
+  // measured not to converge on these problems.
+  bool phase_exact_hessian = true;
   bool full_exact_hessian = true;
+  // With an exact Hessian: by differences of the exact Ad1 gradients (true)
+  // or by nested AD (false; the tilt-wing loads on Ad2 cost about 100x their
+  // Ad1 Jacobian).
+  bool differenced_hessian = true;
+  std::string mu_strategy = "adaptive";  // Ipopt's, every stage
   int print_level = 0;
   std::function<bool()> cancel;
   std::optional<std::chrono::steady_clock::time_point> deadline;

@@ -2,7 +2,9 @@
 // certificate, timings.
 //   vtol_report takeoff|landing [straight] [X Y Z]
 // Environment: NINT = intervals per phase (comma list), PRINT = Ipopt print
-// level, EXACT = exact Hessian, NODC = no divide and conquer.
+// level, EXACT = exact Hessian ("pf": phases, full; default both), AD2 = the
+// exact Hessian by nested AD (default: differences of Ad1 gradients), NODC = no
+// divide and conquer.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +30,15 @@ int main(int argc, char** argv) {
     o.full_exact_hessian = std::strchr(s, 'f') != nullptr;
   }
   if (std::getenv("NODC")) o.divide_and_conquer = false;
+  if (std::getenv("AD2")) o.differenced_hessian = false;
+  if (const char* s = std::getenv("RATEW")) o.rate_penalty_w = std::atof(s);
+  if (const char* s = std::getenv("MU")) o.mu_strategy = s;
+  if (const char* s = std::getenv("REFINE")) o.refine_passes = std::atoi(s);
+  if (const char* s = std::getenv("MESHTOL")) o.mesh_tolerance = std::atof(s);
+  if (const char* s = std::getenv("BODYW"))
+    o.body_rate_penalty_w = std::atof(s);
+  if (const char* s = std::getenv("PHASEIT"))
+    o.phase_max_iterations = std::atoi(s);
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
                              : missions::VtolGuessKind::kFlown;
   missions::VtolResult r;
@@ -63,8 +74,37 @@ int main(int argc, char** argv) {
         p.energy_j / 1e6, p.energy_flown_j / 1e6, p.average_power_w / 1e3,
         p.peak_power_w / 1e3, p.max_wing_alpha_rad * 57.2958, p.stall_seconds);
   }
+  if (r.trajectory.num_phases() > 0) {
+    std::printf("intervals:");
+    for (const auto& ph : r.trajectory.phases)
+      std::printf(" %d", ph.num_nodes() - 1);
+    std::printf("\n");
+  }
   std::printf("total %.4f MJ (guess %.4f MJ)\n", r.energy_j / 1e6,
               r.guess_energy_j / 1e6);
+  if (const char* path = std::getenv("DUMP")) {
+    // Mesh points (Hermite-Simpson midpoint controls in u_mid): t, x, u.
+    if (FILE* f = std::fopen(path, "w")) {
+      for (int p = 0; p < r.trajectory.num_phases(); ++p) {
+        const auto& ph = r.trajectory.phases[p];
+        for (int k = 0; k < ph.num_nodes(); ++k) {
+          std::fprintf(f, "%d %.4f", p, ph.t[k]);
+          for (int i = 0; i < ph.x.rows(); ++i)
+            std::fprintf(f, " %.5g", ph.x(i, k));
+          for (int i = 0; i < ph.u.rows(); ++i)
+            std::fprintf(f, " %.5g", ph.u(i, k));
+          for (int i = 0; i < ph.u.rows(); ++i) {
+            std::fprintf(f, " %.5g",
+                         k + 1 < ph.num_nodes() && ph.u_mid.cols() > k
+                             ? ph.u_mid(i, k)
+                             : 0.0);
+          }
+          std::fprintf(f, "\n");
+        }
+      }
+      std::fclose(f);
+    }
+  }
   const auto& c = r.certificate;
   std::printf(
       "certificate %s: defect %.3g (%s), violation %.3g (%s), volume "
