@@ -205,13 +205,7 @@ bool RunwayLandingFromRequest(const json& mission, const json& solver,
     if (solver.contains("rules")) {
       const json& v = solver["rules"];
       const std::string r = v.is_string() ? v.get<std::string>() : "";
-      if (r == "paper_then_robust") {
-        s.rules = missions::PtrRules::kPaperThenRobust;
-      } else if (r == "robust") {
-        s.rules = missions::PtrRules::kRobust;
-      } else if (r == "paper") {
-        s.rules = missions::PtrRules::kPaper;
-      } else {
+      if (!missions::ParsePtrRules(r, &s.rules)) {
         Err(e, "/solver/rules", "invalid_value",
             "must be \"paper_then_robust\", \"robust\" or \"paper\"");
       }

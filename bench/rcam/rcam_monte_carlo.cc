@@ -18,17 +18,9 @@ int main(int argc, char** argv) {
                     : static_cast<int>(std::thread::hardware_concurrency());
   auto cases = MonteCarloCases(per, 1);
   PtrRules rules = PtrRules::kPaperThenRobust;
-  if (argc > 4) {
-    const std::string r = argv[4];
-    if (r == "paper") {
-      rules = PtrRules::kPaper;
-    } else if (r == "robust") {
-      rules = PtrRules::kRobust;
-    } else if (r != "paper_then_robust") {
-      std::fprintf(stderr,
-                   "rules: must be paper, robust or paper_then_robust\n");
-      return 2;
-    }
+  if (argc > 4 && !ParsePtrRules(argv[4], &rules)) {
+    std::fprintf(stderr, "rules: must be paper, robust or paper_then_robust\n");
+    return 2;
   }
   for (StudyCase& c : cases) c.spec.rules = rules;
   // One gamma at a time, each row printed when done: a long run that has to

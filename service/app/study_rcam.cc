@@ -13,11 +13,7 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
                       const std::vector<double>& gammas, int threads,
                       const std::string& rules) {
   missions::PtrRules r = missions::PtrRules::kPaperThenRobust;
-  if (rules == "paper") {
-    r = missions::PtrRules::kPaper;
-  } else if (rules == "robust") {
-    r = missions::PtrRules::kRobust;
-  } else if (rules != "paper_then_robust") {
+  if (!missions::ParsePtrRules(rules, &r)) {
     std::fprintf(stderr,
                  "--rules: must be paper_then_robust, robust or paper\n");
     return 2;

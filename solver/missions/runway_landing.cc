@@ -136,6 +136,17 @@ std::string_view ToString(PtrRules rules) {
   return "unknown";
 }
 
+bool ParsePtrRules(std::string_view name, PtrRules* rules) {
+  for (PtrRules r :
+       {PtrRules::kPaperThenRobust, PtrRules::kRobust, PtrRules::kPaper}) {
+    if (name == ToString(r)) {
+      *rules = r;
+      return true;
+    }
+  }
+  return false;
+}
+
 Eigen::Matrix3d Obstacle::H() const {
   if (kind == Kind::kEllipsoid) return shape;
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();

@@ -29,6 +29,8 @@ std::string_view ToString(AlignmentMode mode);
 // the paper's cost where it succeeds, the robust rules' reach where not.
 enum class PtrRules { kPaperThenRobust, kRobust, kPaper };
 std::string_view ToString(PtrRules rules);
+// The inverse of ToString; false (rules untouched) for any other name.
+bool ParsePtrRules(std::string_view name, PtrRules* rules);
 
 struct Obstacle {
   enum class Kind { kEllipsoid, kCylinder };

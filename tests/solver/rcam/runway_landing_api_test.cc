@@ -72,6 +72,14 @@ TEST(RunwayLandingApi, ValidationNamesThePointer) {
   EXPECT_TRUE(RunwayLandingFromRequest(
       {{"kind", "runway_landing"}}, json{{"rules", "paper"}}, &paper, &none));
   EXPECT_EQ(paper.rules, missions::PtrRules::kPaper);
+  for (missions::PtrRules r :
+       {missions::PtrRules::kPaperThenRobust, missions::PtrRules::kRobust,
+        missions::PtrRules::kPaper}) {
+    missions::PtrRules back = missions::PtrRules::kPaper;
+    EXPECT_TRUE(missions::ParsePtrRules(missions::ToString(r), &back));
+    EXPECT_EQ(back, r);
+  }
+  EXPECT_FALSE(missions::ParsePtrRules("Paper", &paper.rules));
 }
 
 TEST(RunwayLandingApi, SolvesACertifiedPlan) {
