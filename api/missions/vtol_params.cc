@@ -18,6 +18,15 @@ void Err(ValidationErrors* e, std::string ptr, std::string code,
 
 }  // namespace
 
+void VtolSpecError(const std::string& v, const std::string& spec_vector,
+                   const std::string& request_vector, ValidationErrors* e) {
+  if (v.empty()) return;
+  std::string field = v.substr(0, v.find(':'));
+  if (field == spec_vector) field = request_vector;
+  if (field.rfind("volume.", 0) == 0) field[6] = '/';
+  e->push_back({"/mission/" + field, "invalid_value", v});
+}
+
 void VtolNumber(const json& obj, const std::string& key, const std::string& ptr,
                 double lo, double hi, double unit, double* out,
                 ValidationErrors* e) {

@@ -26,6 +26,12 @@ void VtolGuessFromJson(const nlohmann::json& mission,
 void VtolSolverFromJson(const nlohmann::json& solver, int num_phases,
                         missions::VtolSolveOptions* options,
                         ValidationErrors* errors);
+// A spec's Validate() message v ("field: rule") as an error at the
+// request's pointer: the vector field spec_vector (e.g. "waypoint_n") is
+// request_vector ("waypoint_m") there, and "volume.x" is "volume/x".
+// Nothing when v is empty.
+void VtolSpecError(const std::string& v, const std::string& spec_vector,
+                   const std::string& request_vector, ValidationErrors* errors);
 // obj[key] in [lo, hi] (scaled by unit) into *out; absent: unchanged.
 void VtolNumber(const nlohmann::json& obj, const std::string& key,
                 const std::string& ptr, double lo, double hi, double unit,

@@ -53,15 +53,8 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   VtolGuessFromJson(mission, guess, e);
   *options = missions::VtolSolveOptions{};
   VtolSolverFromJson(solver, 4, options, e);
-  if (e->size() == before) {
-    if (const std::string v = s.Validate(); !v.empty()) {
-      // The spec names its own fields; the request's are these.
-      std::string field = v.substr(0, v.find(':'));
-      if (field == "waypoint_n") field = "waypoint_m";
-      if (field.rfind("volume.", 0) == 0) field[6] = '/';
-      e->push_back({"/mission/" + field, "invalid_value", v});
-    }
-  }
+  if (e->size() == before)
+    VtolSpecError(s.Validate(), "waypoint_n", "waypoint_m", e);
   *spec = s;
   return e->size() == before;
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "solver/models/rcam_trim.h"
 
@@ -414,8 +415,8 @@ RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
   const bool good =
       r.ptr.status == scp::Status::kConverged && r.certificate.passed;
   if (spec.rules == PtrRules::kPaperThenRobust && !good && !interrupted) {
-    scp::PtrResult first = r.ptr;
-    verify::RunwayCertificate first_cert = r.certificate;
+    scp::PtrResult first = std::move(r.ptr);  // run() overwrites both
+    verify::RunwayCertificate first_cert = std::move(r.certificate);
     const double first_switch = r.switch_time_s;
     run(PtrRules::kRobust);
     // A converged paper run beats an unconverged robust one.

@@ -223,15 +223,9 @@ TEST(RunwayLanding, StateTriggeredAlignmentConvergesOnScenarioC) {
 // grow w_vc once the step has converged and the run converges, certified,
 // and the default rules fall back to them.
 TEST(RunwayLanding, RobustRulesConvergeWherePaperRulesStall) {
-  RunwayLandingSpec spec;
-  bool found = false;
-  for (const StudyCase& c : MonteCarloCases(100, 1)) {
-    if (c.index == 36) {
-      spec = c.spec;
-      found = true;
-    }
-  }
-  ASSERT_TRUE(found);
+  const std::vector<StudyCase> cases = MonteCarloCases(100, 1);
+  ASSERT_EQ(cases[36].index, 36);
+  RunwayLandingSpec spec = cases[36].spec;
   spec.rules = PtrRules::kPaper;
   const RunwayLandingResult paper = SolveRunwayLanding(spec);
   EXPECT_EQ(paper.ptr.status, scp::Status::kMaxIterations);
