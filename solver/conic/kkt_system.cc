@@ -396,8 +396,11 @@ void KktSystem::SolveRefine(int count) {
     Rhs& r = rhs_[c];
     r.x = r.b;
     r.rhs_norm = InfNorm(r.b.data(), dim_);
-    r.tol =
-        options_.refinement_abs_tol + options_.refinement_rel_tol * r.rhs_norm;
+    // The caller's bound is capped far below the 1e-3 relative residual at
+    // which the solver treats a solve as failed.
+    r.tol = std::max(
+        options_.refinement_abs_tol + options_.refinement_rel_tol * r.rhs_norm,
+        std::min(acceptable_, 1e-6 * std::max(1.0, r.rhs_norm)));
     r.steps = 0;
   }
   if (fused) {

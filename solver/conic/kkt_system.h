@@ -69,6 +69,10 @@ class KktSystem {
   // afterwards. Does not allocate.
   void SetStaticRegularization(double eps);
   double static_regularization() const { return options_.static_reg; }
+  // Residuals below `a` (inf-norm) end the refinement even when above the
+  // refinement tolerances: the caller knows how accurate a direction must be.
+  // 0 (the default) restores the plain tolerances. Does not allocate.
+  void SetAcceptableResidual(double a) { acceptable_ = a; }
   // Inf-norm of the right-hand side of the last Solve().
   double last_rhs_norm() const { return last_rhs_norm_; }
 
@@ -132,6 +136,7 @@ class KktSystem {
   bool relative_pivoting_ = false;
   double last_refinements_ = 0;
   double last_rhs_norm_ = 0;
+  double acceptable_ = 0;
   // Work vectors (permuted order).
   Rhs rhs_[2];
   Eigen::VectorXd eigen_work_;

@@ -81,6 +81,11 @@ std::string Settings::Validate() const {
     return Bad("refinement_abs_tol", refinement_abs_tol,
                "refinement tolerances must be >= 0");
   }
+  if (!(refinement_inexact_fraction >= 0.0 &&
+        refinement_inexact_fraction < 1.0)) {
+    return Bad("refinement_inexact_fraction", refinement_inexact_fraction,
+               "must be in [0, 1)");
+  }
   if (verbosity < 0 || verbosity > 2) {
     return Bad("verbosity", verbosity, "must be 0, 1 or 2");
   }

@@ -37,6 +37,15 @@ struct Settings {
   // Refinement stops when the residual is below abs + rel * ||rhs||_inf.
   double refinement_abs_tol = 1e-12;
   double refinement_rel_tol = 1e-13;
+  // Inexact Newton: inside the iteration, refinement also stops once the
+  // residual is below this fraction of min(max(||r_x||, ||r_z||), mu) (scaled
+  // problem, inf-norms), since a direction error far below what the step
+  // removes does not change the iterates. 0 disables it. Early iterations
+  // then skip the refinement (OCP benchmark: 11 -> 6 refinement steps on
+  // 100/4/3, iteration counts unchanged); near the optimum the bound falls
+  // below the first solve's error and refinement runs as before. 3e-4 and
+  // above lost accuracy on an ill-conditioned RCAM subproblem.
+  double refinement_inexact_fraction = 1e-4;
 
   // Empty when valid; otherwise "Settings.<field> = <value>: <rule>".
   std::string Validate() const;

@@ -301,6 +301,7 @@ double Solver::Impl::MaxStep(const Vec& dxs, const Vec& dzs, double dt,
 }
 
 bool Solver::Impl::InitialPoint() {
+  kkt.SetAcceptableResidual(0.0);
   cones.SetIdentityScaling();
   kkt.FillCones(cones);
   auto tf = Clock::now();
@@ -525,6 +526,12 @@ Status Solver::Impl::Run() {
       abnormal = true;
       break;
     }
+    // Directions need not be more accurate than a fraction of what the step
+    // is to remove (inexact Newton). The larger residual, not the smaller:
+    // r_x stays at roundoff on problems started dual feasible, and an error
+    // the step leaves in it is removed by the next step like any residual.
+    kkt.SetAcceptableResidual(st.refinement_inexact_fraction *
+                              std::min(std::max(InfNorm(rx), InfNorm(rz)), mu));
     // Factorise and compute the directions; repeated with a larger static
     // regularisation when the linear solves are inaccurate.
     const char* failure = nullptr;

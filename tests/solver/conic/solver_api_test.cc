@@ -35,6 +35,39 @@ TEST(Settings, DefaultsAreValidAndBadFieldsAreNamed) {
   s = Settings();
   s.time_limit_s = std::nan("");
   EXPECT_NE(s.Validate().find("Settings.time_limit_s"), std::string::npos);
+  s = Settings();
+  s.refinement_inexact_fraction = 1.0;
+  EXPECT_NE(s.Validate().find("Settings.refinement_inexact_fraction"),
+            std::string::npos);
+}
+
+// The inexact-Newton bound on the refinement saves refinement steps but
+// leaves the iterates' path and the optimum as with full refinement.
+TEST(Solver, InexactRefinementKeepsTheOptimum) {
+  const Problem pr = bench::MakeOcpSocp({60, 4, 3, 3});
+  Settings exact;
+  exact.refinement_inexact_fraction = 0.0;
+  Solver a, b;
+  ASSERT_EQ(a.Setup(pr, exact), Status::kUnsolved);
+  ASSERT_EQ(b.Setup(pr, Settings()), Status::kUnsolved);
+  ASSERT_EQ(a.Solve(), Status::kSolved);
+  ASSERT_EQ(b.Solve(), Status::kSolved);
+  EXPECT_EQ(a.info().iterations, b.info().iterations);
+  EXPECT_NEAR(a.info().objective, b.info().objective,
+              1e-7 * std::max(1.0, std::abs(a.info().objective)));
+  EXPECT_LT((a.solution().x - b.solution().x).lpNorm<Eigen::Infinity>(),
+            1e-5 * std::max(1.0, a.solution().x.lpNorm<Eigen::Infinity>()));
+  int steps_a = 0, steps_b = 0;
+  for (const IterationRecord& r : a.info().history)
+    steps_a += r.refinement_steps;
+  for (const IterationRecord& r : b.info().history)
+    steps_b += r.refinement_steps;
+  EXPECT_LT(steps_b, steps_a);
+  const testing::OptimalityReport rep =
+      testing::CheckOptimality(pr, b.solution());
+  EXPECT_LT(rep.primal_eq, 1e-7);
+  EXPECT_LT(rep.dual, 1e-7);
+  EXPECT_LT(rep.complementarity, 1e-7);
 }
 
 TEST(Problem, ValidationNamesTheField) {
