@@ -28,25 +28,22 @@ double InfNorm(const Vec& v) {
   return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
 }
 
-// y = M x for CSC M (y sized rows, overwritten).
-void MulCsc(const SparseMatrix& M, const Vec& x, Vec* y) {
+// y = M x and w = M' v in one pass over CSC M (y sized rows, w cols).
+void MulCscBoth(const SparseMatrix& M, const Vec& x, const Vec& v, Vec* y,
+                Vec* w) {
   y->setZero();
+  const int* op = M.outerIndexPtr();
+  const int* ii = M.innerIndexPtr();
+  const double* vals = M.valuePtr();
   for (int j = 0; j < M.outerSize(); ++j) {
     const double xj = x[j];
-    for (int k = M.outerIndexPtr()[j]; k < M.outerIndexPtr()[j + 1]; ++k) {
-      (*y)[M.innerIndexPtr()[k]] += M.valuePtr()[k] * xj;
-    }
-  }
-}
-
-// y = M' x for CSC M.
-void MulCscT(const SparseMatrix& M, const Vec& x, Vec* y) {
-  for (int j = 0; j < M.outerSize(); ++j) {
     double acc = 0.0;
-    for (int k = M.outerIndexPtr()[j]; k < M.outerIndexPtr()[j + 1]; ++k) {
-      acc += M.valuePtr()[k] * x[M.innerIndexPtr()[k]];
+    for (int k = op[j]; k < op[j + 1]; ++k) {
+      const int i = ii[k];
+      (*y)[i] += vals[k] * xj;
+      acc += vals[k] * v[i];
     }
-    (*y)[j] = acc;
+    (*w)[j] = acc;
   }
 }
 
@@ -100,6 +97,7 @@ struct Solver::Impl {
   Scaling sc;
   SparseMatrix Ps, As;
   Vec qs, bs;
+  Vec inv_d, inv_e;  // 1 / sc.d, 1 / sc.e
   bool data_dirty = true;
 
   ConeSet cones;
@@ -113,6 +111,7 @@ struct Solver::Impl {
   Vec x2, z2, x1, z1;
   Vec dx, dz, ds, dxa, dza, dsa;
   Vec d_x, d_z, d_s, w1, w2, lam2, Pxi;
+  Vec ldiv;  // lambda \ d_s of the current direction (cone rows)
   Vec tmp_n, tmp_c;
   // Best iterate so far (restored after an abnormal stop).
   Vec x_best, z_best, s_best;
@@ -135,9 +134,10 @@ struct Solver::Impl {
   // The two halves of Direction(), for a fused solve: the cone part of the
   // right-hand side into tmp_c, and the directions from x1, z1.
   void DirectionRhs(const Vec& dzr, const Vec& dsr);
-  std::pair<double, double> DirectionFinish(double dtau_r, const Vec& dsr,
-                                            double dkappa_r, double denom,
-                                            Vec* out_x, Vec* out_z, Vec* out_s);
+  // Uses the lambda \ d_s of the last DirectionRhs().
+  std::pair<double, double> DirectionFinish(double dtau_r, double dkappa_r,
+                                            double denom, Vec* out_x,
+                                            Vec* out_z, Vec* out_s);
   double MaxStep(const Vec& dxs, const Vec& dzs, double dt, double dk) const;
   void Finish(Status st, const char* msg);
 };
@@ -231,6 +231,8 @@ void Solver::Impl::ScaleData() {
   ScaleMatrices(sc, P_up, Ahat, &Ps, &As);
   qs = sc.c * sc.d.cwiseProduct(q);
   bs = sc.e.cwiseProduct(bhat);
+  inv_d = sc.d.cwiseInverse();
+  inv_e = sc.e.cwiseInverse();
   norm_q = InfNorm(q);
   norm_b = InfNorm(bhat);
   has_quadratic = false;
@@ -245,17 +247,17 @@ void Solver::Impl::Finish(Status st, const char* msg) {
 }
 
 void Solver::Impl::DirectionRhs(const Vec& dzr, const Vec& dsr) {
-  // w1 = W (lambda \ d_s) on the cone rows.
+  // w1 = W (lambda \ d_s) on the cone rows; lambda \ d_s is kept in ldiv
+  // for DirectionFinish().
   if (m) {
-    cones.DivideByLambda(dsr.data() + p, w2.data());
-    cones.MulW(w2.data(), w1.data());
+    cones.DivideByLambda(dsr.data() + p, ldiv.data());
+    cones.MulW(ldiv.data(), w1.data());
   }
   tmp_c = dzr;
   if (m) tmp_c.tail(m) -= w1.head(m);
 }
 
 std::pair<double, double> Solver::Impl::DirectionFinish(double dtau_r,
-                                                        const Vec& dsr,
                                                         double dkappa_r,
                                                         double denom, Vec* ox,
                                                         Vec* oz, Vec* os) {
@@ -268,8 +270,7 @@ std::pair<double, double> Solver::Impl::DirectionFinish(double dtau_r,
   os->head(p).setZero();
   if (m) {
     cones.MulW(oz->data() + p, w2.data());
-    cones.DivideByLambda(dsr.data() + p, w1.data() + m);
-    for (int i = 0; i < m; ++i) w1[m + i] -= w2[i];
+    for (int i = 0; i < m; ++i) w1[m + i] = ldiv[i] - w2[i];
     cones.MulW(w1.data() + m, os->data() + p);
   }
   const double dkappa = (dkappa_r - kappa * dtau) / tau;
@@ -285,7 +286,7 @@ std::pair<double, double> Solver::Impl::Direction(const Vec& dxr,
   auto ts = Clock::now();
   info.kkt_residual = kkt.Solve(dxr.data(), tmp_c.data(), x1.data(), z1.data());
   info.linear_solve_time_s += Seconds(ts, Clock::now());
-  return DirectionFinish(dtau_r, dsr, dkappa_r, denom, ox, oz, os);
+  return DirectionFinish(dtau_r, dkappa_r, denom, ox, oz, os);
 }
 
 double Solver::Impl::MaxStep(const Vec& dxs, const Vec& dzs, double dt,
@@ -370,22 +371,40 @@ Status Solver::Impl::Run() {
 
   auto evaluate = [&]() {
     MulSymUpper(Ps, x, &Px);
-    MulCscT(As, z, &Atz);
-    MulCsc(As, x, &Ax);
-    rx = -(Px + Atz + qs * tau);
-    rz = -(Ax + s - bs * tau);
-    const double xPx = x.dot(Px);
-    const double qx = qs.dot(x), bz = bs.dot(z);
+    MulCscBoth(As, x, z, &Ax, &Atz);
+    // One pass over each half computes the residuals and every norm and dot
+    // product below (separate Eigen reductions were ~8 passes with
+    // divisions).
+    double xPx = 0, qx = 0, bz = 0, sz = 0;
+    double nxu = 0, rd = 0, atz_u = 0, px_u = 0;
+    for (int j = 0; j < n; ++j) {
+      const double r = -(Px[j] + Atz[j] + qs[j] * tau);
+      rx[j] = r;
+      xPx += x[j] * Px[j];
+      qx += qs[j] * x[j];
+      nxu = std::max(nxu, std::abs(sc.d[j] * x[j]));
+      rd = std::max(rd, std::abs(r * inv_d[j]));
+      atz_u = std::max(atz_u, std::abs(Atz[j] * inv_d[j]));
+      px_u = std::max(px_u, std::abs(Px[j] * inv_d[j]));
+    }
+    double ns = 0, nzu = 0, rp = 0, axs_u = 0;
+    for (int i = 0; i < nc; ++i) {
+      const double axs = Ax[i] + s[i];
+      const double r = -(axs - bs[i] * tau);
+      rz[i] = r;
+      bz += bs[i] * z[i];
+      if (i >= p) sz += s[i] * z[i];
+      ns = std::max(ns, std::abs(s[i] * inv_e[i]));
+      nzu = std::max(nzu, std::abs(z[i] * sc.e[i]));
+      rp = std::max(rp, std::abs(r * inv_e[i]));
+      axs_u = std::max(axs_u, std::abs(axs * inv_e[i]));
+    }
     // Unscaled norms.
-    const double nx = (sc.d.cwiseProduct(x)).lpNorm<Eigen::Infinity>() / tau;
-    const double ns =
-        nc ? (s.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
-    const double nz =
-        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / (c * tau) : 0.0;
-    const double rp =
-        nc ? (rz.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / tau : 0.0;
-    const double rd =
-        (rx.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / (c * tau);
+    const double nx = nxu / tau;
+    ns /= tau;
+    const double nz = nzu / (c * tau);
+    rp /= tau;
+    rd /= c * tau;
     pres = rp / std::max(1.0, norm_b + nx + ns);
     dres = rd / std::max(1.0, norm_q + nx + nz);
     const double xpx_u = xPx / (c * tau * tau);
@@ -393,30 +412,22 @@ Status Solver::Impl::Run() {
     cost_d = -bz / (c * tau) - 0.5 * xpx_u;
     // The cost difference alone can hide a large s'z behind x'r_d when the
     // dual residual is small only relative to big norms: use both.
-    const double sz = m ? s.tail(m).dot(z.tail(m)) / (c * tau * tau) : 0.0;
+    sz /= c * tau * tau;
     gap_abs = std::max(std::abs(cost_p - cost_d), std::abs(sz));
     gap_rel =
         gap_abs / std::max(1.0, std::min(std::abs(cost_p), std::abs(cost_d)));
     // Certificates, normalised to unit inf-norm (unscaled).
     pinf_ratio = dinf_ratio = std::numeric_limits<double>::infinity();
     pinf_b = dinf_q = 0.0;
-    const double zn =
-        nc ? (z.cwiseProduct(sc.e)).lpNorm<Eigen::Infinity>() / c : 0.0;
+    const double zn = nzu / c;
     if (zn > 0.0 && bz < 0.0) {
       pinf_b = -bz / c / zn;
-      const double atz =
-          (Atz.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / c / zn;
-      pinf_ratio = atz / pinf_b;
+      pinf_ratio = (atz_u / c / zn) / pinf_b;
     }
-    const double xn = (sc.d.cwiseProduct(x)).lpNorm<Eigen::Infinity>();
+    const double xn = nxu;
     if (xn > 0.0 && qx < 0.0) {
       dinf_q = -qx / c / xn;
-      const double px =
-          (Px.cwiseQuotient(sc.d)).lpNorm<Eigen::Infinity>() / c / xn;
-      tmp_c = Ax + s;
-      const double axs =
-          nc ? (tmp_c.cwiseQuotient(sc.e)).lpNorm<Eigen::Infinity>() / xn : 0.0;
-      dinf_ratio = std::max(px, axs) / dinf_q;
+      dinf_ratio = std::max(px_u / c / xn, axs_u / xn) / dinf_q;
     }
   };
   auto check = [&](double factor) -> Status {
@@ -568,7 +579,7 @@ Status Solver::Impl::Run() {
               kappa / tau;
       rtau = -(qs.dot(x) + bs.dot(z) + x.dot(Px) / tau + kappa);
       std::tie(dtau_a, dkappa_a) =
-          DirectionFinish(rtau, d_s, -tau * kappa, denom, &dxa, &dza, &dsa);
+          DirectionFinish(rtau, -tau * kappa, denom, &dxa, &dza, &dsa);
       alpha_aff = std::min(1.0, MaxStep(dsa, dza, dtau_a, dkappa_a));
       sigma = std::clamp(std::pow(1.0 - alpha_aff, 3), 0.0, 1.0);
       // Combined direction with the Mehrotra correction (damped in the first
@@ -756,6 +767,7 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   im.Atz.setZero(n);
   im.w1.setZero(2 * m);
   im.w2.setZero(m);
+  im.ldiv.setZero(m);
   im.lam2.setZero(m);
   im.sol.x.setZero(n);
   im.sol.y.setZero(im.p);
