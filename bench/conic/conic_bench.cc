@@ -4,6 +4,8 @@
 //   build/test/bench/conic/conic_bench [--reps N] [--ipopt-reps N]
 //                                      [--no-ipopt] [--detail]
 //                                      [--filter SUBSTRING]
+//                                      [--refinement-fraction F]
+//                                      [--kernels]
 //
 // Times are per-thread CPU time (the benchmark machine is shared, so wall
 // time is noisier; both solvers are single-threaded). Ours: Solve() after one
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "bench/conic/ipopt_socp.h"
+#include "bench/conic/kernel_timing.h"
 #include "bench/conic/ocp_problems.h"
 #include "solver/conic/cbf_reader.h"
 #include "solver/conic/qpsoc_reader.h"
@@ -52,11 +55,19 @@ struct Options {
   bool ipopt = true;
   bool detail = false;
   std::string filter;
+  // Settings::refinement_inexact_fraction; negative: the default. 0 gives the
+  // full-refinement baseline of the same build.
+  double refinement_fraction = -1.0;
+  // Per-call times of the KKT kernels instead of whole solves.
+  bool kernels = false;
 };
 
 void Run(const Case& c, const Options& o) {
   Solver solver;
   Settings settings;
+  if (o.refinement_fraction >= 0.0) {
+    settings.refinement_inexact_fraction = o.refinement_fraction;
+  }
   if (solver.Setup(c.problem, settings) != Status::kUnsolved) {
     std::printf("| %s | %s | setup failed: %s |\n", c.group.c_str(),
                 c.name.c_str(), solver.info().message.c_str());
@@ -129,10 +140,15 @@ int main(int argc, char** argv) {
       o.detail = true;
     } else if (!std::strcmp(argv[i], "--filter") && i + 1 < argc) {
       o.filter = argv[++i];
+    } else if (!std::strcmp(argv[i], "--kernels")) {
+      o.kernels = true;
+    } else if (!std::strcmp(argv[i], "--refinement-fraction") && i + 1 < argc) {
+      o.refinement_fraction = std::atof(argv[++i]);
     } else {
       std::fprintf(stderr,
                    "usage: conic_bench [--reps N] [--ipopt-reps N] "
-                   "[--no-ipopt] [--detail] [--filter SUBSTRING]\n");
+                   "[--no-ipopt] [--detail] [--filter SUBSTRING] "
+                   "[--refinement-fraction F] [--kernels]\n");
       return 2;
     }
   }
@@ -161,6 +177,22 @@ int main(int argc, char** argv) {
       return 1;
     }
     cases.push_back({pf.name, "testset", pf.problem});
+  }
+  if (o.kernels) {
+    std::printf(
+        "| problem | KKT dim | L nnz | factor [us] | solve, refined [us] "
+        "(steps) | 2 fused solves, refined [us] | solve, no refinement [us] "
+        "|\n|---|---|---|---|---|---|---|\n");
+    for (const Case& c : cases) {
+      if (!o.filter.empty() && c.name.find(o.filter) == std::string::npos) {
+        continue;
+      }
+      const bench::KernelTimes k = bench::TimeKernels(c.problem, o.reps);
+      std::printf("| %s | %d | %ld | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
+                  c.name.c_str(), k.dim, k.factor_nnz, k.factor_us, k.solve_us,
+                  k.refinements, k.solve2_us, k.solve_norefine_us);
+    }
+    return 0;
   }
   std::printf(
       "| set | problem | n | KKT dim | status | it | objective | ours "
