@@ -64,6 +64,8 @@ std::string ApplySettings(const std::string& text, conic::Settings* s) {
         s->refinement_abs_tol = value.get<double>();
       else if (key == "refinement_rel_tol")
         s->refinement_rel_tol = value.get<double>();
+      else if (key == "refinement_inexact_fraction")
+        s->refinement_inexact_fraction = value.get<double>();
       else if (key == "kkt_backend")
         s->kkt_backend = value.get<std::string>();
       else if (key == "verbosity")
