@@ -1,5 +1,6 @@
 #include "solver/scp/engine.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -157,7 +158,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     const Clock::time_point t0 = Clock::now();
     Eval e;
     e.cost = tr.Cost(z);
-    tr.Defects(z, defects);
+    tr.DefectsAndPathRows(z, defects, path_rows);
     const Eigen::VectorXd& ds = sub.defect_row_scale();
     for (Eigen::Index i = 0; i < defects.size(); ++i) {
       const double d = std::abs(defects[i] * ds[i]);
@@ -165,7 +166,6 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       e.max_dyn = std::max(e.max_dyn, d);
     }
     if (path_rows.size()) {
-      tr.PathRows(z, path_rows);
       for (Eigen::Index i = 0; i < path_rows.size(); ++i) {
         const double v = std::max(path_rows[i], 0.0);
         e.l1 += v;
@@ -311,7 +311,18 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       if (!rec.accepted || rec.rho < options.rho1) {
         // Shrink from the step actually taken: a step well inside the box
         // would come back unchanged from a box that is merely halved.
-        r *= options.shrink * std::max(box_fraction, 1e-2);
+        double f = options.shrink;
+        if (!rec.accepted && options.rejection_exponent > 0.0 &&
+            rec.rho < options.rho0) {
+          // The mismatch 1 - rho grows like r^e (second-order error over a
+          // first-order decrease): go straight to the radius the model
+          // says is accepted instead of halving into it.
+          const double m =
+              (1.0 - options.rejection_target_rho) / (1.0 - rec.rho);
+          f = std::clamp(std::pow(m, 1.0 / options.rejection_exponent), 1e-3,
+                         options.shrink);
+        }
+        r *= f * std::max(box_fraction, 1e-2);
       } else if (rec.rho >= options.rho2) {
         r = std::min(r * options.grow, options.max_radius_factor);
       }

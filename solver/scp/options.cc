@@ -54,6 +54,12 @@ std::string Options::Validate(int num_phases) const {
     return bad("min_radius_factor", min_radius_factor,
                "in (0, max_radius_factor]");
   }
+  if (!(rejection_exponent >= 0)) {
+    return bad("rejection_exponent", rejection_exponent, ">= 0");
+  }
+  if (!(rejection_target_rho > rho0 && rejection_target_rho < 1)) {
+    return bad("rejection_target_rho", rejection_target_rho, "in (rho0, 1)");
+  }
   if (!(proximal_weight >= 0)) {
     return bad("proximal_weight", proximal_weight, ">= 0");
   }

@@ -43,6 +43,14 @@ struct Options {
   double rho2 = 0.9;    // above: accept and grow
   double shrink = 0.5;  // radius multipliers
   double grow = 2.0;
+  // A rejected step (rho < rho0) shrinks the radius by the model
+  // 1 - rho ~ c r^rejection_exponent of its mismatch (second-order error
+  // over a first-order decrease): the factor that brings 1 - rho down to
+  // 1 - rejection_target_rho, never more than `shrink`, at least 1e-3.
+  // One rejection then lands where a run of halvings did.
+  // rejection_exponent = 0 keeps the plain `shrink`.
+  double rejection_exponent = 1.5;
+  double rejection_target_rho = 0.5;
   double min_radius_factor = 1e-4;  // below: give up (trust region collapsed)
   double max_radius_factor = 1.0;   // never larger than the baseline box
   // Endgame: after an accepted step whose candidate has a max scaled defect

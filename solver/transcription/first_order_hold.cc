@@ -216,6 +216,13 @@ void FirstOrderHold::Defects(const Eigen::VectorXd& z,
   }
 }
 
+double FirstOrderHold::PathRowValue(double v) const {
+  return opt_.ctcs_root
+             ? opt_.ctcs_root_row_scale *
+                   (std::sqrt(std::max(v, 0.0)) - std::sqrt(opt_.ctcs_epsilon))
+             : opt_.ctcs_row_scale * (v - opt_.ctcs_epsilon);
+}
+
 void FirstOrderHold::PathRows(const Eigen::VectorXd& z,
                               Eigen::Ref<Eigen::VectorXd> g) const {
   if (!opt_.ctcs) return;
@@ -223,12 +230,22 @@ void FirstOrderHold::PathRows(const Eigen::VectorXd& z,
     Work& w = work_[p];
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, false, w);
-      const double v = w.y_end.sum();
-      g[path_row(p, i)] =
-          opt_.ctcs_root
-              ? opt_.ctcs_root_row_scale *
-                    (std::sqrt(std::max(v, 0.0)) - std::sqrt(opt_.ctcs_epsilon))
-              : opt_.ctcs_row_scale * (v - opt_.ctcs_epsilon);
+      g[path_row(p, i)] = PathRowValue(w.y_end.sum());
+    }
+  }
+}
+
+void FirstOrderHold::DefectsAndPathRows(const Eigen::VectorXd& z,
+                                        Eigen::Ref<Eigen::VectorXd> d,
+                                        Eigen::Ref<Eigen::VectorXd> g) const {
+  for (int p = 0; p < layout_.num_phases(); ++p) {
+    const int nx = layout_.nx(p);
+    Work& w = work_[p];
+    for (int i = 1; i < layout_.num_nodes(p); ++i) {
+      Propagate(p, z, i, false, w);
+      d.segment(defect_row(p, i), nx) =
+          z.segment(layout_.state(p, i), nx) - w.x_end;
+      if (opt_.ctcs) g[path_row(p, i)] = PathRowValue(w.y_end.sum());
     }
   }
 }

@@ -60,6 +60,9 @@ class FirstOrderHold final : public Transcription {
                               Eigen::Ref<Eigen::VectorXd> rhs) const override;
   void PathRows(const Eigen::VectorXd& z,
                 Eigen::Ref<Eigen::VectorXd> g) const override;
+  void DefectsAndPathRows(const Eigen::VectorXd& z,
+                          Eigen::Ref<Eigen::VectorXd> d,
+                          Eigen::Ref<Eigen::VectorXd> g) const override;
 
  private:
   struct Interval {
@@ -82,6 +85,8 @@ class FirstOrderHold final : public Transcription {
 
   int nxa(int p) const { return layout_.nx(p) + (opt_.ctcs ? 1 : 0); }
   int path_row(int p, int i) const { return path_offset_[p] + i - 1; }
+  // The path row of a violation integral v.
+  double PathRowValue(double v) const;
 
   FirstOrderHoldOptions opt_;
   int substeps_;

@@ -264,6 +264,19 @@ std::unique_ptr<FohKernel> MakeFohKernel(const ocp::DynamicsModel& model,
     return std::make_unique<Kernel<13, 4, 0>>(model, std::move(parameters),
                                               continuous, 0);
   }
+  // The eVTOL point mass (x, z, Vx, Vz; positions do not feed back).
+  if (allow_fixed && model.num_states() == 4 && lead == 2) {
+    if (model.num_controls() == 2) {
+      *fixed = true;
+      return std::make_unique<Kernel<4, 2, 2>>(model, std::move(parameters),
+                                               continuous, 2);
+    }
+    if (model.num_controls() == 3) {
+      *fixed = true;
+      return std::make_unique<Kernel<4, 3, 2>>(model, std::move(parameters),
+                                               continuous, 2);
+    }
+  }
   return std::make_unique<Kernel<kDyn, kDyn, kDyn>>(
       model, std::move(parameters), continuous, lead);
 }

@@ -21,8 +21,9 @@ class FohKernel {
                          Eigen::VectorXd* x_end, Eigen::VectorXd* y_end) = 0;
 };
 
-// A fixed-size kernel when allow_fixed and (nx, nu) is compiled in (13, 4),
-// else the dynamic one; *fixed says which.
+// A fixed-size kernel when allow_fixed and (nx, nu) is compiled in (13, 4;
+// 4, 2 and 4, 3 with two leading zero columns), else the dynamic one;
+// *fixed says which.
 std::unique_ptr<FohKernel> MakeFohKernel(const ocp::DynamicsModel& model,
                                          Eigen::VectorXd parameters,
                                          const ContinuousConstraint* continuous,

@@ -64,6 +64,14 @@ class Transcription {
                                       Eigen::Ref<Eigen::VectorXd> rhs) const {}
   virtual void PathRows(const Eigen::VectorXd& z,
                         Eigen::Ref<Eigen::VectorXd> g) const {}
+  // Defects(z, d) and PathRows(z, g) in one call (a shooting
+  // transcription propagates once for both).
+  virtual void DefectsAndPathRows(const Eigen::VectorXd& z,
+                                  Eigen::Ref<Eigen::VectorXd> d,
+                                  Eigen::Ref<Eigen::VectorXd> g) const {
+    Defects(z, d);
+    if (num_path_rows() > 0) PathRows(z, g);
+  }
 
   // Integral over tau in [0, 1] of the running cost of phase p (0 without).
   double RunningIntegral(const Eigen::VectorXd& z, int p) const;

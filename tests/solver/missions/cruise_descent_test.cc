@@ -81,10 +81,10 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217216838e9, 16},
-        Reference{1, Convexification::kRelaxed, 4.217216504e9, 16},
-        Reference{2, Convexification::kQuadratic, 4.198324777e9, 16},
-        Reference{2, Convexification::kRelaxed, 4.198324777e9, 16}));
+        Reference{1, Convexification::kQuadratic, 4.217223591e9, 11},
+        Reference{1, Convexification::kRelaxed, 4.217223372e9, 11},
+        Reference{2, Convexification::kQuadratic, 4.198321793e9, 15},
+        Reference{2, Convexification::kRelaxed, 4.198322144e9, 14}));
 
 // A mission the vehicle cannot fly: 4 % lighter, so at the 6 deg pitch limit
 // its sustainable cruise speed (sqrt(tan(6 deg) m g / (rho C_D S_x / 2)),

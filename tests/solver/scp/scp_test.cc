@@ -3,9 +3,11 @@
 #include <memory>
 
 #include "solver/missions/cruise_descent.h"
+#include "solver/models/ehang184.h"
 #include "solver/scp/engine.h"
 #include "solver/scp/subproblem.h"
 #include "solver/transcription/first_order_hold.h"
+#include "solver/transcription/foh.h"
 #include "solver/transcription/trapezoidal.h"
 #include "tests/solver/transcription/linear_model.h"
 
@@ -167,6 +169,63 @@ TEST(Subproblem, UpdateInPlaceEqualsFreshAssembly) {
   tr.Linearize(z0);
   at0.Assemble(z0, 1.0);
   EXPECT_GT((at0.problem().h - a.h).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// The fixed-size eVTOL kernels (4 states, 2 or 3 controls) and the generic
+// dynamic one compute the same interval: flow, sensitivities and the
+// continuous-time bound integrals (here with z above its bound and Vx near
+// its own, so both integrals are nonzero).
+TEST(FohKernel, FixedSizeEhangKernelsAgreeWithTheDynamicOne) {
+  using transcription::FohDiscretizer;
+  using transcription::FohInterval;
+  using transcription::FohStorage;
+  for (bool with_u3 : {false, true}) {
+    const models::Ehang184 m({}, with_u3);
+    const int nu = m.num_controls();
+    transcription::StateBoxConstraint box(
+        {0, 1, 2, 3}, Eigen::Vector4d(0, 0, -27.78, -27.78),
+        Eigen::Vector4d(20000, 500, 14.0, 27.78),
+        Eigen::Vector4d(1000, 100, 10, 10));
+    box.set_margin(1e-3);
+    FohDiscretizer fix(m, VectorXd(0), 16, &box, FohStorage::kAuto);
+    FohDiscretizer dyn(m, VectorXd(0), 16, &box, FohStorage::kDynamic);
+    EXPECT_TRUE(fix.fixed_size());
+    EXPECT_FALSE(dyn.fixed_size());
+    const Eigen::Vector4d x(100.0, 499.0, 13.9, 0.4);
+    VectorXd uk = VectorXd::Zero(nu), uk1 = VectorXd::Zero(nu);
+    uk << 300.0, 2400.0;
+    uk1 << -100.0, 2300.0;
+    if (with_u3) {
+      uk[2] = 1.1 * uk.head(2).squaredNorm();
+      uk1[2] = 1.1 * uk1.head(2).squaredNorm();
+    }
+    FohInterval a, b;
+    fix.Discretize(x, uk, uk1, 29.0, &a);
+    dyn.Discretize(x, uk, uk1, 29.0, &b);
+    auto rel = [](const auto& p, const auto& q) {
+      return (p - q).cwiseAbs().maxCoeff() /
+             std::max(1.0, q.cwiseAbs().maxCoeff());
+    };
+    EXPECT_LT(rel(a.x_end, b.x_end), 1e-12);
+    EXPECT_LT(rel(a.A, b.A), 1e-12);
+    EXPECT_LT(rel(a.Bm, b.Bm), 1e-12);
+    EXPECT_LT(rel(a.Bp, b.Bp), 1e-12);
+    EXPECT_LT(rel(a.z, b.z), 1e-12);
+    ASSERT_EQ(a.y_end.size(), 8);
+    EXPECT_GT(a.y_end[3], 0.0);  // z above 500 m
+    EXPECT_GT(a.y_end[5], 0.0);  // Vx above 14 m/s
+    EXPECT_LT(rel(a.y_end, b.y_end), 1e-12);
+    EXPECT_LT(rel(a.Ac, b.Ac), 1e-12);
+    EXPECT_LT(rel(a.Bcm, b.Bcm), 1e-12);
+    EXPECT_LT(rel(a.Bcp, b.Bcp), 1e-12);
+    EXPECT_LT(rel(a.zc, b.zc), 1e-12);
+    VectorXd ea, eb, ya, yb;
+    fix.Propagate(x, uk, uk1, 29.0, &ea, &ya);
+    dyn.Propagate(x, uk, uk1, 29.0, &eb, &yb);
+    EXPECT_LT(rel(ea, eb), 1e-12);
+    EXPECT_LT(rel(ya, yb), 1e-12);
+    EXPECT_LT(rel(ea, a.x_end), 1e-12);
+  }
 }
 
 }  // namespace
