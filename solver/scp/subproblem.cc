@@ -210,6 +210,7 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
   }
 
   // ---- Nonnegative-orthant inequalities.
+  const bool merge = virtual_control_;
   auto bound = [&](int c, double lo, double hi) {
     if (Finite(hi)) bld.G(bld.InRow(hi / s[c]), c, 1.0);
     if (Finite(lo)) bld.G(bld.InRow(-lo / s[c]), c, -1.0);
@@ -218,8 +219,18 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
     const ocp::Phase& ph = prob.phases[p];
     const int nx = lay.nx(p), nu = lay.nu(p);
     for (int k = 0; k < lay.num_nodes(p); ++k) {
+      // Robust mode: state box and trust region (47), |x - xbar| <= r
+      // delta, as one interval, their intersection: two rows instead of
+      // four. (The paper mode keeps the rows as published.)
       for (int j = 0; j < nx; ++j) {
-        bound(lay.state(p, k) + j, ph.state_lower[j], ph.state_upper[j]);
+        const int c = lay.state(p, k) + j;
+        const double d = radius_factor * options_.trust_region_state[p][j];
+        double lo = ph.state_lower[j], hi = ph.state_upper[j];
+        if (merge && Finite(d)) {
+          lo = std::max(lo, zbar[c] - d);
+          hi = std::min(hi, zbar[c] + d);
+        }
+        bound(c, lo, hi);
       }
       for (int j = 0; j < nu; ++j) {
         bound(lay.control(p, k) + j, ph.control_lower[j], ph.control_upper[j]);
@@ -261,22 +272,32 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
         bound(lay.state(p, k) + j, bc.lower[j], bc.upper[j]);
       }
     }
+    // Duration bounds and its trust region, intersected likewise.
     if (!ph.duration.is_fixed()) {
-      bound(lay.duration(p), ph.duration.lower, ph.duration.upper);
-    }
-    // Trust region (47): |x - xbar| <= r delta on states, and on sigma.
-    for (int k = 0; k < lay.num_nodes(p); ++k) {
-      for (int j = 0; j < nx; ++j) {
-        const double d = radius_factor * options_.trust_region_state[p][j];
-        if (!Finite(d)) continue;
-        const int c = lay.state(p, k) + j;
-        bound(c, zbar[c] - d, zbar[c] + d);
-      }
-    }
-    const double dsig = radius_factor * options_.trust_region_duration[p];
-    if (Finite(dsig) && !ph.duration.is_fixed()) {
       const int c = lay.duration(p);
-      bound(c, zbar[c] - dsig, zbar[c] + dsig);
+      const double d = radius_factor * options_.trust_region_duration[p];
+      double lo = ph.duration.lower, hi = ph.duration.upper;
+      if (merge && Finite(d)) {
+        lo = std::max(lo, zbar[c] - d);
+        hi = std::min(hi, zbar[c] + d);
+      }
+      bound(c, lo, hi);
+    }
+    if (!merge) {
+      // Trust region (47) as its own rows, on the states and on sigma.
+      for (int k = 0; k < lay.num_nodes(p); ++k) {
+        for (int j = 0; j < nx; ++j) {
+          const double d = radius_factor * options_.trust_region_state[p][j];
+          if (!Finite(d)) continue;
+          const int c = lay.state(p, k) + j;
+          bound(c, zbar[c] - d, zbar[c] + d);
+        }
+      }
+      const double dsig = radius_factor * options_.trust_region_duration[p];
+      if (Finite(dsig) && !ph.duration.is_fixed()) {
+        const int c = lay.duration(p);
+        bound(c, zbar[c] - dsig, zbar[c] + dsig);
+      }
     }
   }
   if (virtual_control_) {
