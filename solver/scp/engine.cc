@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "solver/conic/solver.h"
 #include "solver/scp/subproblem.h"
@@ -12,6 +14,10 @@ namespace vertiplan::scp {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Interior-point iterations allowed to a subproblem without slacks (virtual
+// control on demand); they take about 10 when the subproblem is well posed.
+constexpr int kOnDemandMaxConicIterations = 40;
 
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
@@ -121,10 +127,42 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
 
   const bool robust = options.mode == Mode::kRobust;
   const double lambda = options.virtual_control_weight;
-  Subproblem sub(tr, options);
-  conic::Solver solver;
-  if (control.should_cancel) solver.SetCancelCallback(control.should_cancel);
-  bool solver_ready = false;
+  // Robust mode with slacks on demand: a ladder of subproblem forms, from
+  // the hardest the options allow (defects as equalities, path rows hard)
+  // to all slacks: {hard, hard} -> {hard, soft path rows} -> {soft, soft}.
+  // A form whose subproblem is not cleanly solved hands over to the next
+  // one for good. Each form has its own conic solver (its own sparsity) and
+  // the cost scale of the first.
+  std::vector<Subproblem::Soft> ladder;
+  if (robust) {
+    Subproblem::Soft f{!options.virtual_control_on_demand,
+                       !options.path_slack_on_demand};
+    ladder.push_back(f);
+    if (!f.path_rows) {
+      f.path_rows = true;
+      ladder.push_back(f);
+    }
+    if (!f.defects) ladder.push_back(Subproblem::Soft{});
+  } else {
+    ladder.push_back(Subproblem::Soft{});  // unused by the paper mode
+  }
+  const int num_forms = static_cast<int>(ladder.size());
+  std::vector<std::optional<Subproblem>> forms(num_forms);
+  std::vector<conic::Solver> solvers(num_forms);
+  std::vector<char> solver_ready(num_forms, 0);
+  std::vector<conic::Settings> settings(num_forms, options.conic);
+  for (int f = 0; f + 1 < num_forms; ++f) {
+    // A hard form gets fewer interior-point iterations: one that needs
+    // many is nearly infeasible, and the slacks are the cure.
+    settings[f].max_iterations =
+        std::min(settings[f].max_iterations, kOnDemandMaxConicIterations);
+  }
+  forms[0].emplace(tr, options, ladder[0]);
+  Subproblem* sub = &*forms[0];
+  int form = 0;
+  if (control.should_cancel) {
+    for (conic::Solver& s : solvers) s.SetCancelCallback(control.should_cancel);
+  }
 
   Eigen::VectorXd zbar = z0;
   Eigen::VectorXd zc(z0.size());
@@ -159,7 +197,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     Eval e;
     e.cost = tr.Cost(z);
     tr.DefectsAndPathRows(z, defects, path_rows);
-    const Eigen::VectorXd& ds = sub.defect_row_scale();
+    const Eigen::VectorXd& ds = sub->defect_row_scale();
     for (Eigen::Index i = 0; i < defects.size(); ++i) {
       const double d = std::abs(defects[i] * ds[i]);
       e.l1 += d;
@@ -200,10 +238,10 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     const double radius = r * options.radius_factor;
     rec.radius_factor = radius;
     Clock::time_point t0 = Clock::now();
-    sub.Assemble(zbar, radius);
+    sub->Assemble(zbar, radius);
     rec.assemble_time_s = Seconds(t0, Clock::now());
     res.timings.linearize_assemble_s += rec.assemble_time_s;
-    const double js = sub.cost_scale();
+    const double js = sub->cost_scale();
     if (first) {
       const Eval e = evaluate(zbar);
       cost_bar = e.cost;
@@ -213,11 +251,14 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       merit_bar = cost_bar / js + lambda * e.l1;
       first = false;
     }
-    const conic::Problem& qp = sub.problem();
+    rec.soft_defects = sub->soft_defects();
+    rec.soft_path_rows = sub->soft_path_rows();
+    const conic::Problem& qp = sub->problem();
+    conic::Solver& solver = solvers[form];
     t0 = Clock::now();
     conic::Status st;
-    if (!solver_ready) {
-      st = solver.Setup(qp, options.conic);
+    if (!solver_ready[form]) {
+      st = solver.Setup(qp, settings[form]);
       res.timings.conic_setup_s += Seconds(t0, Clock::now());
       if (st == conic::Status::kInvalidInput) {
         status = Status::kSubproblemFailed;
@@ -225,7 +266,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
             "conic setup rejected the subproblem: " + solver.info().message;
         break;
       }
-      solver_ready = true;
+      solver_ready[form] = true;
     } else {
       solver.UpdateMatrices(qp.P, qp.A, qp.G);
       solver.UpdateLinearCost(qp.q);
@@ -241,11 +282,26 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     rec.subproblem_iterations = solver.info().iterations;
     res.iterations = it;
 
-    if (!conic::IsSolved(st)) {
+    // Virtual control on demand: a hard subproblem that is not cleanly
+    // solved (infeasible, or only to the reduced tolerances, or out of
+    // iterations: nearly infeasible) is solved again with the slacks.
+    const bool switch_form = form + 1 < num_forms &&
+                             st != conic::Status::kSolved &&
+                             st != conic::Status::kCancelled;
+    if (!conic::IsSolved(st) || switch_form) {
       rec.accepted = false;
       rec.cost = cost_bar;
       res.history.push_back(rec);
       if (control.on_iteration) control.on_iteration(res.history.back());
+      if (switch_form) {
+        // From now on the next form, at the same reference and radius.
+        Options o = options;
+        o.cost_scale = forms[0]->cost_scale();
+        ++form;
+        forms[form].emplace(tr, o, ladder[form]);
+        sub = &*forms[form];
+        continue;
+      }
       if (robust && st != conic::Status::kCancelled &&
           r * options.shrink >= options.min_radius_factor) {
         r *= options.shrink;
@@ -258,9 +314,9 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       break;
     }
     const Eigen::VectorXd& x = solver.solution().x;
-    sub.Extract(x, zc);
-    const double model = sub.Objective(x) - sub.ProximalTerm(x, zbar);
-    rec.virtual_control_l1 = sub.VirtualControlL1(x);
+    sub->Extract(x, zc);
+    const double model = sub->Objective(x) - sub->ProximalTerm(x, zbar);
+    rec.virtual_control_l1 = sub->VirtualControlL1(x);
     rec.model_objective = (model - lambda * rec.virtual_control_l1) * js;
     bool step_ok = false;
     double box_fraction = 1.0;

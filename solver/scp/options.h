@@ -51,8 +51,10 @@ struct Options {
   // rejection_exponent = 0 keeps the plain `shrink`.
   double rejection_exponent = 1.5;
   double rejection_target_rho = 0.5;
-  double min_radius_factor = 1e-4;  // below: give up (trust region collapsed)
-  double max_radius_factor = 1.0;   // never larger than the baseline box
+  // Below: give up (trust region collapsed). Small enough that the endgame
+  // radius (floored at twice this) can land a 1e-7 defect within tolerance.
+  double min_radius_factor = 1e-5;
+  double max_radius_factor = 1.0;  // never larger than the baseline box
   // Endgame: after an accepted step whose candidate has a max scaled defect
   // in (defect_tolerance, endgame_defect], the radius is capped so that the
   // step's second-order defect, modelled as c r^2 from this step, is
@@ -75,6 +77,19 @@ struct Options {
   double infeasible_defect = 1e-4;
   int stall_iterations = 10;
   double stall_tolerance = 1e-3;
+
+  // Robust mode, virtual control on demand: the subproblems start with the
+  // linearised defects as equalities (and, with path_slack_on_demand, the
+  // transcription's path rows as hard rows); the first subproblem the conic
+  // solver does not solve (e.g. infeasible: the linearisation cannot meet
+  // the boundary conditions inside the trust region) switches the run to
+  // the penalised slacks for good, at the same radius. On feasible missions
+  // the virtual control of the accepted steps was ~1e-12 anyway, and the
+  // slack columns (two per defect) cost interior-point iterations. The
+  // merit and the acceptance test are the same in both forms. false: slacks
+  // from the first subproblem on.
+  bool virtual_control_on_demand = true;
+  bool path_slack_on_demand = true;
 
   // Cost scale of the subproblem objective; 0: |cost of the first reference|.
   double cost_scale = 0.0;

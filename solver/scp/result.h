@@ -60,6 +60,11 @@ struct IterationRecord {
   double rho = 0.0;  // robust: actual / predicted merit decrease
   bool accepted = true;
   double relaxation_gap = 0.0;  // mission diagnostic (0 if none)
+  // Robust mode: whether the subproblem had slacks on the defects (virtual
+  // control) and on the transcription's path rows (see
+  // Options::virtual_control_on_demand).
+  bool soft_defects = false;
+  bool soft_path_rows = false;
   conic::Status subproblem_status = conic::Status::kUnsolved;
   int subproblem_iterations = 0;
   double subproblem_time_s = 0.0;

@@ -27,12 +27,17 @@ std::vector<int> Slots(const conic::SparseMatrix& m,
 
 Subproblem::Subproblem(const transcription::Transcription& transcription,
                        const Options& options)
+    : Subproblem(transcription, options, Soft{}) {}
+
+Subproblem::Subproblem(const transcription::Transcription& transcription,
+                       const Options& options, Soft soft)
     : tr_(&transcription),
       options_(options),
-      virtual_control_(options.mode == Mode::kRobust) {
+      robust_(options.mode == Mode::kRobust) {
   nz_ = tr_->num_variables();
-  nv_ = virtual_control_ ? 2 * tr_->num_defects() : 0;
-  nw_ = virtual_control_ ? tr_->num_path_rows() : 0;
+  nv_ = robust_ && soft.defects ? 2 * tr_->num_defects() : 0;
+  nw_ = robust_ && soft.path_rows ? tr_->num_path_rows() : 0;
+  virtual_control_ = nv_ + nw_ > 0;
   path_rhs_ = Eigen::VectorXd::Zero(tr_->num_path_rows());
   scale_ = tr_->variable_scale();
   const auto& lay = tr_->layout();
@@ -145,7 +150,7 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
   tr_->EmitLinearizedDefects(zbar, 0, bld, defect_rhs_);
   for (int r = 0; r < tr_->num_defects(); ++r) {
     const int row = bld.EqRow(defect_rhs_[r] * defect_scale_[r]);
-    if (virtual_control_) {
+    if (nv_ > 0) {
       bld.A(row, nz_ + 2 * r, 1.0);
       bld.A(row, nz_ + 2 * r + 1, -1.0);
     }
@@ -210,7 +215,7 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
   }
 
   // ---- Nonnegative-orthant inequalities.
-  const bool merge = virtual_control_;
+  const bool merge = robust_;
   auto bound = [&](int c, double lo, double hi) {
     if (Finite(hi)) bld.G(bld.InRow(hi / s[c]), c, 1.0);
     if (Finite(lo)) bld.G(bld.InRow(-lo / s[c]), c, -1.0);
@@ -320,7 +325,7 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
     tr_->EmitLinearizedPathRows(zbar, 0, sink, path_rhs_);
     for (int r = 0; r < tr_->num_path_rows(); ++r) {
       const int row = bld.InRow(path_rhs_[r]);
-      if (virtual_control_) bld.G(row, nz_ + nv_ + r, -1.0);
+      if (nw_ > 0) bld.G(row, nz_ + nv_ + r, -1.0);
     }
   }
   if (!assembled_) nonneg_rows_ = row_G_;
@@ -429,7 +434,7 @@ void Subproblem::Emit(const Eigen::VectorXd& zbar, double radius_factor) {
     qp_.q[nz_ + v] = options_.virtual_control_weight;
   }
   proximal_constant_ = 0.0;
-  if (virtual_control_ && options_.proximal_weight > 0.0) {
+  if (robust_ && options_.proximal_weight > 0.0) {
     const double w = options_.proximal_weight;
     for (int p = 0; p < lay.num_phases(); ++p) {
       for (int k = 0; k < lay.num_nodes(p); ++k) {
@@ -463,7 +468,7 @@ double Subproblem::VirtualControlL1(const Eigen::VectorXd& x) const {
 
 double Subproblem::ProximalTerm(const Eigen::VectorXd& x,
                                 const Eigen::VectorXd& zbar) const {
-  if (!virtual_control_ || options_.proximal_weight <= 0.0) return 0.0;
+  if (!robust_ || options_.proximal_weight <= 0.0) return 0.0;
   double sum = 0.0;
   const auto& lay = tr_->layout();
   for (int p = 0; p < lay.num_phases(); ++p) {

@@ -17,15 +17,27 @@ namespace vertiplan::scp {
 // set up once can be updated.
 class Subproblem {
  public:
+  // Which rows get penalised slacks (robust mode): the defects (virtual
+  // control v+ - v-) and the transcription's path rows. The paper mode has
+  // neither.
+  struct Soft {
+    bool defects = true;
+    bool path_rows = true;
+  };
   Subproblem(const transcription::Transcription& transcription,
              const Options& options);
+  Subproblem(const transcription::Transcription& transcription,
+             const Options& options, Soft soft);
 
   // The transcription must be linearised at zbar.
   void Assemble(const Eigen::VectorXd& zbar, double radius_factor);
 
   const conic::Problem& problem() const { return qp_; }
   bool assembled() const { return assembled_; }
+  // Any penalised slack (robust mode).
   bool virtual_control() const { return virtual_control_; }
+  bool soft_defects() const { return nv_ > 0; }
+  bool soft_path_rows() const { return nw_ > 0; }
   double cost_scale() const { return cost_scale_; }
   int num_variables() const { return static_cast<int>(qp_.q.size()); }
   int num_z() const { return nz_; }
@@ -49,6 +61,7 @@ class Subproblem {
   const transcription::Transcription* tr_;
   Options options_;
   bool virtual_control_;
+  bool robust_;
   int nz_ = 0;
   int nv_ = 0;
   int nw_ = 0;  // slacks of the transcription's path rows (robust mode)

@@ -78,6 +78,41 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
   EXPECT_NEAR(out.thrust_squared_integral / (2.0 * out.scp.cost), 1.0, 1e-6);
 }
 
+// Slacks on demand (the default) against slacks from the first subproblem
+// on: the same problem solved two ways lands at the same plan (the valley
+// along the transition time is flat, so the objectives agree to 1e-5, not
+// to the last digit), and the feasible mission never needs virtual control.
+TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
+  for (auto c : {Convexification::kQuadratic, Convexification::kRelaxed}) {
+    const CruiseDescentSetup s = BuildCruiseDescent(Spec(1, c));
+    scp::Options o;
+    o.trust_region_state = s.trust_region_state;
+    o.trust_region_duration = s.trust_region_duration;
+    o.tolerance_state = s.tolerance_state;
+    o.tolerance_duration = s.tolerance_duration;
+    transcription::FirstOrderHold tr(s.problem, s.mesh);
+    const scp::Result lazy = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+    scp::Options eager = o;
+    eager.virtual_control_on_demand = false;
+    eager.path_slack_on_demand = false;
+    const scp::Result full = scp::Solve(tr, tr.FromTrajectory(s.guess), eager);
+    ASSERT_EQ(lazy.status, scp::Status::kConverged) << lazy.message;
+    ASSERT_EQ(full.status, scp::Status::kConverged) << full.message;
+    EXPECT_NEAR(lazy.cost / full.cost, 1.0, 1e-5);
+    EXPECT_LT(lazy.max_defect, 1e-8);
+    for (const scp::IterationRecord& h : lazy.history) {
+      EXPECT_FALSE(h.soft_defects) << "iteration " << h.iteration;
+    }
+    EXPECT_FALSE(lazy.history.front().soft_path_rows);
+    for (const scp::IterationRecord& h : full.history) {
+      EXPECT_TRUE(h.soft_defects && h.soft_path_rows);
+    }
+    // The transition time, where the valley is flat, to 0.1 s.
+    EXPECT_NEAR(lazy.trajectory.phases[0].duration(),
+                full.trajectory.phases[0].duration(), 0.1);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
@@ -105,6 +140,11 @@ TEST(CruiseDescent, UnflyableArrivalTimeIsReportedInfeasible) {
   const CruiseDescentOutcome out = SolveCruiseDescent(spec, {});
   EXPECT_EQ(out.scp.status, scp::Status::kInfeasible) << out.scp.message;
   EXPECT_TRUE(scp::IsInfeasible(out.scp.status));
+  // The linearisations without slacks fail, and the run goes on with the
+  // virtual control that then carries the evidence.
+  ASSERT_FALSE(out.scp.history.empty());
+  EXPECT_FALSE(out.scp.history.front().soft_defects);
+  EXPECT_TRUE(out.scp.history.back().soft_defects);
   EXPECT_NE(out.scp.message.find("virtual control"), std::string::npos);
   EXPECT_GT(out.scp.max_defect, 1e-4);
   // The last iterate comes back (the evidence), and it does not fly.
