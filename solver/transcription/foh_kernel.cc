@@ -204,11 +204,18 @@ class Kernel final : public FohKernel {
     (void)Y;
     if (nh_ == 0) return;
     Violation(Z.col(0));
-    dY.col(0) = s * q_;
-    dY.middleCols(1, nc_ - 1).noalias() = s * G_ * Z.rightCols(nc_ - 1);
-    // Through the unit columns of Phi: d Yx(:, j) = s G e_j for j < LEAD.
-    dY.rightCols(lead_) = s * G_.leftCols(lead_);
-    dY.col(nc_ - 1) += q_;
+    // Rows with no violation have q = 0 and G = 0: their derivative is
+    // zero, and most rows are inactive most of the time.
+    dY.setZero();
+    for (int i = 0; i < nh_; ++i) {
+      if (q_[i] == 0.0) continue;
+      dY(i, 0) = s * q_[i];
+      dY.row(i).segment(1, nc_ - 1).noalias() =
+          s * G_.row(i) * Z.rightCols(nc_ - 1);
+      // Through the unit columns of Phi: d Yx(:, j) = s G e_j for j < LEAD.
+      dY.row(i).tail(lead_) = s * G_.row(i).head(lead_);
+      dY(i, nc_ - 1) += q_[i];
+    }
   }
 
   // The flow alone.
