@@ -1,6 +1,7 @@
 #include "solver/missions/cruise_descent_solve.h"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include "solver/guess/remesh.h"
@@ -21,6 +22,24 @@ std::string CruiseDescentSolveOptions::Validate() const {
   return conic.Validate();
 }
 
+ocp::MultiPhaseProblem WithoutImpliedControlBounds(
+    const ocp::MultiPhaseProblem& problem, bool relaxed) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  ocp::MultiPhaseProblem out = problem;
+  for (ocp::Phase& ph : out.phases) {
+    // Problem 5: ||(u1, u2)|| <= Tmax bounds u1 and u2 above and u1 below,
+    // and the pitch rows |u1| <= tan(theta_max) u2 give u2 >= 0. Problem 4:
+    // u1^2 + u2^2 <= u3 <= Tmax^2 (the upper bound on u3 stays) does the
+    // same, and u3 >= 0.
+    for (int j = 0; j < 2; ++j) {
+      ph.control_lower[j] = -kInf;
+      ph.control_upper[j] = kInf;
+    }
+    if (relaxed) ph.control_lower[2] = -kInf;
+  }
+  return out;
+}
+
 CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
                                         const CruiseDescentSolveOptions& opt,
                                         const scp::Control& control) {
@@ -35,12 +54,19 @@ CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
     return out;
   }
   const CruiseDescentSetup setup = BuildCruiseDescent(spec);
+  const bool relaxed = spec.convexification == Convexification::kRelaxed;
+  // Robust mode: the SCP sees the problem without the control bounds that
+  // its cones imply (fewer subproblem rows, the same feasible set); the
+  // certificate checks the full problem. The paper mode keeps them all.
+  const ocp::MultiPhaseProblem scp_problem =
+      opt.mode == scp::Mode::kRobust
+          ? WithoutImpliedControlBounds(setup.problem, relaxed)
+          : setup.problem;
   std::unique_ptr<transcription::Transcription> tr;
   if (out.transcription == TranscriptionKind::kTrapezoidal) {
-    tr =
-        std::make_unique<transcription::Trapezoidal>(setup.problem, setup.mesh);
+    tr = std::make_unique<transcription::Trapezoidal>(scp_problem, setup.mesh);
   } else {
-    tr = std::make_unique<transcription::FirstOrderHold>(setup.problem,
+    tr = std::make_unique<transcription::FirstOrderHold>(scp_problem,
                                                          setup.mesh);
   }
   scp::Options so;
@@ -57,7 +83,6 @@ CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
   }
   so.conic = opt.conic;
   scp::Control ctl = control;
-  const bool relaxed = spec.convexification == Convexification::kRelaxed;
   if (relaxed && !ctl.diagnostic) {
     ctl.diagnostic = [&](const Eigen::VectorXd& z) {
       return RelaxationGap(tr->ToTrajectory(z), spec.thrust_max_n);

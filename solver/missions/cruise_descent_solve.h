@@ -58,6 +58,12 @@ struct CruiseDescentOutcome {
   std::string warm_start_message;
 };
 
+// The cruise/descent problem without the control bounds its cones already
+// imply (Problem 5: all four; Problem 4: all but u3 <= Tmax^2). The
+// feasible set is the same; the SCP subproblems have fewer rows.
+ocp::MultiPhaseProblem WithoutImpliedControlBounds(
+    const ocp::MultiPhaseProblem& problem, bool relaxed);
+
 // Builds, solves and verifies. Never throws; spec errors come back as
 // scp status kInvalidInput with the message.
 CruiseDescentOutcome SolveCruiseDescent(

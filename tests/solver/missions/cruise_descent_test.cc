@@ -78,6 +78,44 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
   EXPECT_NEAR(out.thrust_squared_integral / (2.0 * out.scp.cost), 1.0, 1e-6);
 }
 
+// The robust SCP drops the control bounds the cones imply, and only those:
+// the upper bound on u3 (Problem 4) stays, and the solved plan meets every
+// bound of the full problem at its nodes.
+TEST(CruiseDescent, OnlyImpliedControlBoundsAreDropped) {
+  for (auto c : {Convexification::kQuadratic, Convexification::kRelaxed}) {
+    const bool relaxed = c == Convexification::kRelaxed;
+    const CruiseDescentSpec spec = Spec(1, c);
+    const CruiseDescentSetup s = BuildCruiseDescent(spec);
+    const ocp::MultiPhaseProblem p =
+        WithoutImpliedControlBounds(s.problem, relaxed);
+    ASSERT_EQ(p.Validate(), "");
+    for (const ocp::Phase& ph : p.phases) {
+      EXPECT_FALSE(ph.control_lower.head(2).allFinite());
+      EXPECT_FALSE(ph.control_upper.head(2).allFinite());
+      if (relaxed) {
+        EXPECT_FALSE(std::isfinite(ph.control_lower[2]));
+        EXPECT_EQ(ph.control_upper[2], spec.thrust_max_n * spec.thrust_max_n);
+      }
+      EXPECT_EQ(ph.soc_constraints.size(), 2u);
+      EXPECT_EQ(ph.linear_constraints.size(), 1u);
+    }
+    const CruiseDescentOutcome out = SolveCruiseDescent(spec, {});
+    ASSERT_EQ(out.scp.status, scp::Status::kConverged) << out.scp.message;
+    for (int q = 0; q < 2; ++q) {
+      const ocp::Phase& ph = s.problem.phases[q];
+      const Eigen::MatrixXd& u = out.scp.trajectory.phases[q].u;
+      for (int k = 0; k < u.cols(); ++k) {
+        for (int j = 0; j < u.rows(); ++j) {
+          const double tol =
+              1e-7 * spec.thrust_max_n * (j == 2 ? spec.thrust_max_n : 1.0);
+          EXPECT_GE(u(j, k), ph.control_lower[j] - tol);
+          EXPECT_LE(u(j, k), ph.control_upper[j] + tol);
+        }
+      }
+    }
+  }
+}
+
 // Slacks on demand (the default) against slacks from the first subproblem
 // on: the same problem solved two ways lands at the same plan (the valley
 // along the transition time is flat, so the objectives agree to 1e-5, not
