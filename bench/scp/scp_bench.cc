@@ -75,23 +75,35 @@ void BM_Scenario1QuadraticPaper30(benchmark::State& s) {
   Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kPaper);
 }
 
-// Baseline in the same run: scenario 1, Problem 5, robust, with the
-// previous defaults (bound rows on the squared violation without margin,
-// grow on rho >= 0.7, no endgame radius), build + SCP + verification.
-void BM_Scenario1QuadraticPreviousDefaults(benchmark::State& state) {
+// Baselines in the same run: scenario 1, Problem 5, robust, build + SCP +
+// verification on the full problem (control bounds included), with earlier
+// defaults restored through the options. Main: the engine options before
+// the speed-up (every defect and path row with its slack from the first
+// subproblem, a rejected step halves the radius, min radius 1e-4).
+// Previous: additionally the older bound rows on the squared violation
+// without margin, grow on rho >= 0.7, no endgame radius. What the options
+// cannot restore (the subproblem's merged bound and trust-region rows, the
+// fixed-size FOH kernel, one propagation per candidate) is in both.
+void RunWithOptions(benchmark::State& state, bool previous) {
   const auto setup =
       vertiplan::missions::BuildCruiseDescent(CruiseDescentSpec::Scenario1());
   vertiplan::transcription::FirstOrderHoldOptions fo;
-  fo.ctcs_root = false;
-  fo.ctcs_margin_fraction = 0.0;
   vertiplan::scp::Options o;
   o.trust_region_state = setup.trust_region_state;
   o.trust_region_duration = setup.trust_region_duration;
   o.tolerance_state = setup.tolerance_state;
   o.tolerance_duration = setup.tolerance_duration;
-  o.rho2 = 0.7;
-  o.endgame_defect = 0.0;
-  int iterations = 0;
+  o.virtual_control_on_demand = false;
+  o.path_slack_on_demand = false;
+  o.rejection_exponent = 0.0;
+  o.min_radius_factor = 1e-4;
+  if (previous) {
+    fo.ctcs_root = false;
+    fo.ctcs_margin_fraction = 0.0;
+    o.rho2 = 0.7;
+    o.endgame_defect = 0.0;
+  }
+  int iterations = 0, ipm = 0;
   bool ok = true;
   double solve = 0.0;
   for (auto _ : state) {
@@ -101,16 +113,28 @@ void BM_Scenario1QuadraticPreviousDefaults(benchmark::State& state) {
     const auto r = vertiplan::scp::Solve(tr, tr.FromTrajectory(s.guess), o);
     const auto c = vertiplan::verify::Verify(s.problem, r.trajectory, {});
     iterations = r.iterations;
+    ipm = 0;
+    for (const auto& h : r.history) ipm += h.subproblem_iterations;
     solve += r.timings.conic_solve_s;
     ok = ok && r.status == vertiplan::scp::Status::kConverged && c.passed;
   }
   state.counters["scp_iterations"] = iterations;
+  state.counters["conic_ipm_iterations"] = ipm;
   state.counters["conic_solve_ms"] =
       1e3 * solve / static_cast<double>(state.iterations());
-  if (!ok) state.SkipWithError("previous defaults: not converged/certified");
+  if (!ok) state.SkipWithError("baseline defaults: not converged/certified");
+}
+void BM_Scenario1QuadraticMainDefaults(benchmark::State& s) {
+  RunWithOptions(s, false);
+}
+void BM_Scenario1QuadraticPreviousDefaults(benchmark::State& s) {
+  RunWithOptions(s, true);
 }
 
 BENCHMARK(BM_Scenario1QuadraticPreviousDefaults)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+BENCHMARK(BM_Scenario1QuadraticMainDefaults)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK(BM_Scenario1Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
