@@ -151,13 +151,18 @@ TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
   }
 }
 
+// Scenario 1 took 16 iterations before the rejection-shrink model and the
+// slacks on demand (docs/scp.md, "Benchmark"); its objective now stops
+// 1.6e-6 (relative) above the previous reference 4.217216838e9, scenario 2's
+// 7e-7 below 4.198324777e9: the valley along the transition time is flat and
+// where the loop stops in it depends on the radius history.
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217223591e9, 11},
-        Reference{1, Convexification::kRelaxed, 4.217223372e9, 11},
-        Reference{2, Convexification::kQuadratic, 4.198321793e9, 15},
-        Reference{2, Convexification::kRelaxed, 4.198322144e9, 14}));
+        Reference{1, Convexification::kQuadratic, 4.217223716e9, 11},
+        Reference{1, Convexification::kRelaxed, 4.217223326e9, 12},
+        Reference{2, Convexification::kQuadratic, 4.198321728e9, 16},
+        Reference{2, Convexification::kRelaxed, 4.198322056e9, 16}));
 
 // A mission the vehicle cannot fly: 4 % lighter, so at the 6 deg pitch limit
 // its sustainable cruise speed (sqrt(tan(6 deg) m g / (rho C_D S_x / 2)),
