@@ -78,13 +78,91 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
   EXPECT_NEAR(out.thrust_squared_integral / (2.0 * out.scp.cost), 1.0, 1e-6);
 }
 
+// The robust SCP drops the control bounds the cones imply, and only those:
+// the upper bound on u3 (Problem 4) stays, and the solved plan meets every
+// bound of the full problem at its nodes.
+TEST(CruiseDescent, OnlyImpliedControlBoundsAreDropped) {
+  for (auto c : {Convexification::kQuadratic, Convexification::kRelaxed}) {
+    const bool relaxed = c == Convexification::kRelaxed;
+    const CruiseDescentSpec spec = Spec(1, c);
+    const CruiseDescentSetup s = BuildCruiseDescent(spec);
+    const ocp::MultiPhaseProblem p =
+        WithoutImpliedControlBounds(s.problem, relaxed);
+    ASSERT_EQ(p.Validate(), "");
+    for (const ocp::Phase& ph : p.phases) {
+      EXPECT_FALSE(ph.control_lower.head(2).allFinite());
+      EXPECT_FALSE(ph.control_upper.head(2).allFinite());
+      if (relaxed) {
+        EXPECT_FALSE(std::isfinite(ph.control_lower[2]));
+        EXPECT_EQ(ph.control_upper[2], spec.thrust_max_n * spec.thrust_max_n);
+      }
+      EXPECT_EQ(ph.soc_constraints.size(), 2u);
+      EXPECT_EQ(ph.linear_constraints.size(), 1u);
+    }
+    const CruiseDescentOutcome out = SolveCruiseDescent(spec, {});
+    ASSERT_EQ(out.scp.status, scp::Status::kConverged) << out.scp.message;
+    for (int q = 0; q < 2; ++q) {
+      const ocp::Phase& ph = s.problem.phases[q];
+      const Eigen::MatrixXd& u = out.scp.trajectory.phases[q].u;
+      for (int k = 0; k < u.cols(); ++k) {
+        for (int j = 0; j < u.rows(); ++j) {
+          const double tol =
+              1e-7 * spec.thrust_max_n * (j == 2 ? spec.thrust_max_n : 1.0);
+          EXPECT_GE(u(j, k), ph.control_lower[j] - tol);
+          EXPECT_LE(u(j, k), ph.control_upper[j] + tol);
+        }
+      }
+    }
+  }
+}
+
+// Slacks on demand (the default) against slacks from the first subproblem
+// on: the same problem solved two ways lands at the same plan (the valley
+// along the transition time is flat, so the objectives agree to 1e-5, not
+// to the last digit), and the feasible mission never needs virtual control.
+TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
+  for (auto c : {Convexification::kQuadratic, Convexification::kRelaxed}) {
+    const CruiseDescentSetup s = BuildCruiseDescent(Spec(1, c));
+    scp::Options o;
+    o.trust_region_state = s.trust_region_state;
+    o.trust_region_duration = s.trust_region_duration;
+    o.tolerance_state = s.tolerance_state;
+    o.tolerance_duration = s.tolerance_duration;
+    transcription::FirstOrderHold tr(s.problem, s.mesh);
+    const scp::Result lazy = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+    scp::Options eager = o;
+    eager.virtual_control_on_demand = false;
+    eager.path_slack_on_demand = false;
+    const scp::Result full = scp::Solve(tr, tr.FromTrajectory(s.guess), eager);
+    ASSERT_EQ(lazy.status, scp::Status::kConverged) << lazy.message;
+    ASSERT_EQ(full.status, scp::Status::kConverged) << full.message;
+    EXPECT_NEAR(lazy.cost / full.cost, 1.0, 1e-5);
+    EXPECT_LT(lazy.max_defect, 1e-8);
+    for (const scp::IterationRecord& h : lazy.history) {
+      EXPECT_FALSE(h.soft_defects) << "iteration " << h.iteration;
+    }
+    EXPECT_FALSE(lazy.history.front().soft_path_rows);
+    for (const scp::IterationRecord& h : full.history) {
+      EXPECT_TRUE(h.soft_defects && h.soft_path_rows);
+    }
+    // The transition time, where the valley is flat, to 0.1 s.
+    EXPECT_NEAR(lazy.trajectory.phases[0].duration(),
+                full.trajectory.phases[0].duration(), 0.1);
+  }
+}
+
+// Scenario 1 took 16 iterations before the rejection-shrink model and the
+// slacks on demand (docs/scp.md, "Benchmark"); its objective now stops
+// 1.6e-6 (relative) above the previous reference 4.217216838e9, scenario 2's
+// 7e-7 below 4.198324777e9: the valley along the transition time is flat and
+// where the loop stops in it depends on the radius history.
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217216838e9, 16},
-        Reference{1, Convexification::kRelaxed, 4.217216504e9, 16},
-        Reference{2, Convexification::kQuadratic, 4.198324777e9, 16},
-        Reference{2, Convexification::kRelaxed, 4.198324777e9, 16}));
+        Reference{1, Convexification::kQuadratic, 4.217223716e9, 11},
+        Reference{1, Convexification::kRelaxed, 4.217223326e9, 12},
+        Reference{2, Convexification::kQuadratic, 4.198321728e9, 16},
+        Reference{2, Convexification::kRelaxed, 4.198322056e9, 16}));
 
 // A mission the vehicle cannot fly: 4 % lighter, so at the 6 deg pitch limit
 // its sustainable cruise speed (sqrt(tan(6 deg) m g / (rho C_D S_x / 2)),
@@ -105,6 +183,11 @@ TEST(CruiseDescent, UnflyableArrivalTimeIsReportedInfeasible) {
   const CruiseDescentOutcome out = SolveCruiseDescent(spec, {});
   EXPECT_EQ(out.scp.status, scp::Status::kInfeasible) << out.scp.message;
   EXPECT_TRUE(scp::IsInfeasible(out.scp.status));
+  // The linearisations without slacks fail, and the run goes on with the
+  // virtual control that then carries the evidence.
+  ASSERT_FALSE(out.scp.history.empty());
+  EXPECT_FALSE(out.scp.history.front().soft_defects);
+  EXPECT_TRUE(out.scp.history.back().soft_defects);
   EXPECT_NE(out.scp.message.find("virtual control"), std::string::npos);
   EXPECT_GT(out.scp.max_defect, 1e-4);
   // The last iterate comes back (the evidence), and it does not fly.
