@@ -207,7 +207,12 @@ TEST(ServicePlansProcess, SigtermCancelsWhatTheDrainTimeoutCannotFinish) {
   DaemonProcess d({"--workers", "1", "--drain-timeout", "0.2"});
   ASSERT_GT(d.port(), 0);
   auto cli = Connect(d.port());
-  ASSERT_EQ(PostJson(*cli, CruiseDescent("late-1"))->status, 202);
+  // The paper mode's two-cycle never meets (65): late-1 runs its whole
+  // iteration budget, seconds, whatever the machine's speed.
+  nlohmann::json slow = CruiseDescent("late-1");
+  slow["solver"]["mode"] = "paper";
+  slow["solver"]["max_iterations"] = 2000;
+  ASSERT_EQ(PostJson(*cli, slow)->status, 202);
   ASSERT_EQ(PostJson(*cli, CruiseDescent("late-2"))->status, 202);
   WaitForIteration(*cli, "late-1", 1);
   EXPECT_EQ(d.StopWith(SIGTERM), 0);
