@@ -373,6 +373,7 @@ PlanResponse RunwayLandingHandler::Solve(const PlanRequest& request,
         {"max_alignment_violation_nodes_m",
          Num(c.max_alignment_violation_nodes_m)},
         {"min_obstacle_clearance", Num(c.min_obstacle_clearance)},
+        {"max_below_ground_m", Num(c.max_below_ground_m)},
         {"dense_points", c.dense_points}};
     for (int j = 0; j < c.reintegration.terminal_error.size(); ++j) {
       resp.certificate["terminal_error"].push_back(

@@ -52,6 +52,14 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
   line("Success on the first attempt", [&](const missions::StudyRow& r) {
     return pct(r.first_attempt, r.cases);
   });
+  line("No touchdown exists",
+       [&](const missions::StudyRow& r) { return pct(r.infeasible, r.cases); });
+  line("Success of those with one", [&](const missions::StudyRow& r) {
+    return pct(r.success, r.cases - r.infeasible);
+  });
+  line("... on the first attempt", [&](const missions::StudyRow& r) {
+    return pct(r.first_attempt, r.cases - r.infeasible);
+  });
   line("Fail by divergence", [&](const missions::StudyRow& r) {
     return pct(r.fail_divergence, r.cases);
   });
@@ -74,6 +82,19 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
   line("Successes certified", [&](const missions::StudyRow& r) {
     return pct(r.certified, r.success);
   });
+  // The failed cases by index, so that one can be rerun and inspected.
+  for (const auto& r : rows) {
+    auto list = [](const std::vector<int>& v) {
+      std::string out;
+      for (int i : v) out += " " + std::to_string(i);
+      return out.empty() ? std::string(" none") : out;
+    };
+    std::printf(
+        "gamma %.1f failed cases:%s; not resolved:%s; successes not "
+        "certified:%s\n",
+        r.gamma, list(r.failed).c_str(), list(r.unresolved).c_str(),
+        list(r.uncertified).c_str());
+  }
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include "solver/missions/runway_landing.h"
 
+#include <cstdio>
+
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -369,6 +371,24 @@ verify::RunwayCertificateOptions RunwayCertificateOptionsFor(
   return o;
 }
 
+std::string TouchdownInfeasibility(const RunwayLandingSpec& spec) {
+  // At touchdown phi = theta = 0 (15b), so the ground's vertical speed is
+  // dp_D/dt = w + wind_D, and the approach from above (p_D <= 0, (8)) needs
+  // dp_D/dt >= 0 there: w >= -wind_D, against |w| <= v_f,w (15a).
+  const double updraft = -spec.wind_ned_mps[2];
+  const double w_max = spec.limits.v_final[2];
+  if (!(updraft > w_max)) return "";
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "infeasible: an updraft of %.3g m/s (wind_ned_mps[2] = %.3g) "
+                "exceeds the touchdown limit on the body-axis airspeed w "
+                "(v_final[2] = %.3g m/s): with zero attitude at touchdown the "
+                "aircraft would be climbing there, so every plan would have "
+                "to pass below the runway first",
+                updraft, spec.wind_ned_mps[2], w_max);
+  return buf;
+}
+
 RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
                                        const scp::PtrControl& control) {
   RunwayLandingResult r;
@@ -376,6 +396,11 @@ RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
   if (!r.error.empty()) {
     r.ptr.status = scp::Status::kInvalidInput;
     r.ptr.message = r.error;
+    return r;
+  }
+  if (std::string why = TouchdownInfeasibility(spec); !why.empty()) {
+    r.ptr.status = scp::Status::kInfeasible;
+    r.ptr.message = std::move(why);
     return r;
   }
   const RunwayLandingProblem b = BuildRunwayLanding(spec);

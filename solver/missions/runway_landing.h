@@ -139,7 +139,13 @@ struct RunwayLandingResult {
   int total_iterations = 0;
 };
 
-// Validate, build, solve by xPTR, certify. Never throws.
+// Empty when a touchdown can exist; otherwise why none can: an updraft
+// (-wind_ned_mps[2]) above v_final[2] makes the touchdown at zero attitude
+// a climb, reachable only from below the runway.
+std::string TouchdownInfeasibility(const RunwayLandingSpec& spec);
+
+// Validate, check TouchdownInfeasibility (status kInfeasible, no solve),
+// build, solve by xPTR, certify. Never throws.
 RunwayLandingResult SolveRunwayLanding(const RunwayLandingSpec& spec,
                                        const scp::PtrControl& control = {});
 

@@ -28,6 +28,8 @@ std::string_view ToString(StudyOutcome o) {
       return "fail_divergence";
     case StudyOutcome::kFailMaxIterations:
       return "fail_max_iterations";
+    case StudyOutcome::kInfeasible:
+      return "infeasible";
   }
   return "unknown";
 }
@@ -72,6 +74,10 @@ StudyRun RunAlgorithm2(const RunwayLandingSpec& base, double w_vc,
     const RunwayLandingResult r = SolveRunwayLanding(spec);
     run.cpu_s += ThreadCpuSeconds() - c0;
     run.time_s += r.total_time_s;
+    if (r.runs == 0 && r.ptr.status == scp::Status::kInfeasible) {
+      run.outcome = StudyOutcome::kInfeasible;  // no attempt can succeed
+      return run;
+    }
     if (r.ptr.status == scp::Status::kConverged) {
       run.outcome = StudyOutcome::kSuccess;
       run.cost = r.ptr.objective;
@@ -109,7 +115,8 @@ std::vector<StudyRow> RunMonteCarlo(const std::vector<StudyCase>& cases,
         RunwayLandingSpec s = cases[i].spec;
         s.ptr.extrapolation = g;
         runs[i] = RunAlgorithm2(s, 1e2, 1.0);
-        if (runs[i].outcome != StudyOutcome::kSuccess)
+        if (runs[i].outcome != StudyOutcome::kSuccess &&
+            runs[i].outcome != StudyOutcome::kInfeasible)
           retry[i] = RunAlgorithm2(s, 1e3, 10.0);
       }
     };
@@ -121,10 +128,13 @@ std::vector<StudyRow> RunMonteCarlo(const std::vector<StudyCase>& cases,
     row.cases = n;
     for (int i = 0; i < n; ++i) {
       const StudyRun& r = runs[i];
-      if (r.outcome == StudyOutcome::kSuccess) {
+      if (r.outcome == StudyOutcome::kInfeasible) {
+        ++row.infeasible;
+      } else if (r.outcome == StudyOutcome::kSuccess) {
         ++row.success;
         row.first_attempt += r.attempts == 1 ? 1 : 0;
         row.certified += r.certified ? 1 : 0;
+        if (!r.certified) row.uncertified.push_back(cases[i].index);
         row.mean_cost += r.cost;
         row.mean_iterations += r.iterations;
         row.mean_time_s += r.time_s;
@@ -133,7 +143,12 @@ std::vector<StudyRow> RunMonteCarlo(const std::vector<StudyCase>& cases,
         if (r.outcome == StudyOutcome::kFailDivergence) ++row.fail_divergence;
         if (r.outcome == StudyOutcome::kFailMaxIterations)
           ++row.fail_max_iterations;
-        if (retry[i].outcome == StudyOutcome::kSuccess) ++row.resolved_on_retry;
+        row.failed.push_back(cases[i].index);
+        if (retry[i].outcome == StudyOutcome::kSuccess) {
+          ++row.resolved_on_retry;
+        } else {
+          row.unresolved.push_back(cases[i].index);
+        }
       }
     }
     if (row.success > 0) {

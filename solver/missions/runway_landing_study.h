@@ -8,8 +8,14 @@
 
 namespace vertiplan::missions {
 
-// Outcome labels of Algorithm 2 of the landing paper.
-enum class StudyOutcome { kSuccess, kFailDivergence, kFailMaxIterations };
+// Outcome labels of Algorithm 2 of the landing paper, and kInfeasible: the
+// case has no touchdown (TouchdownInfeasibility), so nothing was solved.
+enum class StudyOutcome {
+  kSuccess,
+  kFailDivergence,
+  kFailMaxIterations,
+  kInfeasible
+};
 std::string_view ToString(StudyOutcome outcome);
 
 struct StudyCase {
@@ -41,6 +47,9 @@ StudyRun RunAlgorithm2(const RunwayLandingSpec& spec, double w_vc, double w_tr);
 struct StudyRow {
   double gamma = 1.0;
   int cases = 0, success = 0, fail_divergence = 0, fail_max_iterations = 0;
+  // Cases without a touchdown (TouchdownInfeasibility): counted in `cases`,
+  // neither successes nor failures of the solver.
+  int infeasible = 0;
   int first_attempt = 0;      // successes on Algorithm 2's first attempt
   int resolved_on_retry = 0;  // failures solved again from (10 w_vc, 10 w_tr)
   int certified = 0;
@@ -48,6 +57,10 @@ struct StudyRow {
   // Over the successes too: thread CPU time, the figure for one dedicated
   // core when the machine is shared.
   double mean_cpu_s = 0.0;
+  // Case indices (StudyCase::index) Algorithm 2 failed on, and the subset
+  // the (10 w_vc, 10 w_tr) re-run did not solve either.
+  std::vector<int> failed, unresolved;
+  std::vector<int> uncertified;  // successes whose certificate failed
 };
 
 // Table 4 for each gamma over the cases, on `threads` worker threads (each

@@ -130,6 +130,25 @@ class PtrSubproblem {
   double VirtualControl(const Eigen::VectorXd& x) const {
     return x.segment(nz_, nvd_ + nvc_).cwiseAbs().sum();
   }
+  // The largest virtual-control entry of x and where it sits.
+  PtrVirtualControlPeak Peak(const Eigen::VectorXd& x) const {
+    PtrVirtualControlPeak peak;
+    for (int p = 0; p < lay_.num_phases(); ++p) {
+      const int nx = lay_.nx(p);
+      for (int k = 0; k + 1 < lay_.num_nodes(p); ++k) {
+        for (int r = 0; r < nx; ++r) {
+          const int v = vd_offset_[p] + 2 * (k * nx + r);
+          const double a = std::abs(x[v] - x[v + 1]);
+          if (a > peak.value) peak = {a, p, k, r, false};
+        }
+        for (int r = 0; r < nh_; ++r) {
+          const double a = std::abs(x[vc_offset_[p] + nh_ * k + r]);
+          if (a > peak.value) peak = {a, p, k, r, true};
+        }
+      }
+    }
+    return peak;
+  }
   double TrustRegion(const Eigen::VectorXd& x,
                      const Eigen::VectorXd& zbar) const {
     return (x.head(nz_) - zbar.cwiseQuotient(scale_)).squaredNorm();
@@ -755,6 +774,7 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
       ref = trial;
       ref_objective = trial_objective;
       res.virtual_control = rec.virtual_control;
+      res.virtual_control_peak = sub.Peak(x);
       res.trust_region = rec.trust_region;
       res.total_cost = rec.total;
     }

@@ -46,6 +46,15 @@ struct PtrTimings {
   double total_s = 0.0;
 };
 
+// Where the virtual control of the last accepted subproblem is largest:
+// a dynamics row (state index `row` of interval `interval`) or, with
+// `continuous_time`, a continuous-time constraint integral.
+struct PtrVirtualControlPeak {
+  double value = 0.0;  // |v| in scaled units
+  int phase = -1, interval = -1, row = -1;
+  bool continuous_time = false;
+};
+
 struct PtrResult {
   Status status = Status::kNotRun;
   std::string message = "no solve ran";
@@ -55,6 +64,7 @@ struct PtrResult {
   double objective = 0.0;   // J^d of the returned iterate
   double total_cost = 0.0;  // (49) of the last subproblem
   double virtual_control = 0.0;
+  PtrVirtualControlPeak virtual_control_peak;
   double trust_region = 0.0;
   double max_defect = 0.0;  // max scaled |FOH flow - next node| of z
   double virtual_control_weight = 0.0;  // w_vc at the end (grown if stalled)

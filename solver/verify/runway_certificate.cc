@@ -84,6 +84,8 @@ RunwayCertificate VerifyRunwayLanding(const ocp::MultiPhaseProblem& problem,
           cert.min_obstacle_clearance_nodes =
               std::min(cert.min_obstacle_clearance_nodes, g);
       }
+      cert.max_below_ground_m =
+          std::max(cert.max_below_ground_m, x[checks.down_index]);
       ++cert.dense_points;
     };
     for (int k = 0; k + 1 < pt.num_nodes(); ++k) {
@@ -146,6 +148,11 @@ RunwayCertificate VerifyRunwayLanding(const ocp::MultiPhaseProblem& problem,
     pass = false;
     os << "obstacle clearance at a node " << cert.min_obstacle_clearance_nodes
        << "; ";
+  }
+  if (!(cert.max_below_ground_m <= opt.ground_tolerance_m)) {
+    pass = false;
+    os << "the plan passes " << cert.max_below_ground_m
+       << " m below the runway's plane; ";
   }
   cert.passed = pass;
   cert.message = pass ? "passed" : os.str();

@@ -29,6 +29,9 @@ struct RunwayChecks {
   // enforced (fail) only when attitude_continuous is set.
   int roll_index = 6, pitch_index = 7;
   bool attitude_continuous = false;
+  // The down position's index: the plan must stay above the runway's plane
+  // (p_D <= 0) everywhere, not only at the nodes where (8) is imposed.
+  int down_index = 2;
 };
 
 struct RunwayCertificateOptions {
@@ -37,6 +40,7 @@ struct RunwayCertificateOptions {
   double attitude_tolerance_rad = 1e-3;
   double alignment_tolerance_m = 1.0;
   double obstacle_tolerance = 1e-3;  // on ||H (p - r)|| - 1
+  double ground_tolerance_m = 0.1;   // on the dense grid's largest p_D
   double defect_tolerance = 1e-3;    // max |node defect| / state scale
 };
 
@@ -47,7 +51,8 @@ struct RunwayCertificateOptions {
 // dense time grid. It passes when the plan flies (terminal error, interval
 // defect) and holds what its formulation claims: roll and pitch on the dense
 // grid when attitude_continuous, else at the nodes; the alignment cone and
-// obstacles at the nodes. Inter-sample figures are always reported.
+// obstacles at the nodes; the altitude above the runway's plane on the dense
+// grid. Inter-sample figures are always reported.
 struct RunwayCertificate {
   bool passed = false;
   std::string message = "not verified";
@@ -61,6 +66,9 @@ struct RunwayCertificate {
   double max_alignment_violation_nodes_m = 0.0;
   double min_obstacle_clearance = 0.0;  // min ||H (p - r)|| - 1 (inf: none)
   double min_obstacle_clearance_nodes = 0.0;
+  // Largest depth below the runway's plane (max p_D, 0 when above) on the
+  // dense grid.
+  double max_below_ground_m = 0.0;
   int dense_points = 0;
 };
 

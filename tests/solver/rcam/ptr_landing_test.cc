@@ -312,5 +312,46 @@ TEST(RunwayLanding, ContinuousTimeConstraintReducesInterSampleRoll) {
             5.0 * rw.certificate.max_roll_excess_rad);
 }
 
+// With phi = theta = 0 at touchdown the ground's vertical speed there is
+// w + wind_D, so an updraft above v_final[2] leaves only touchdowns reached
+// from below the runway. SolveRunwayLanding says so without solving; xPTR
+// run anyway on the node-wise problem (altitude >= 0 at the nodes only)
+// returns exactly such a plan, and the certificate's dense altitude check
+// catches it. Below the limit the same scenario lands, certified, above
+// ground.
+TEST(RunwayLanding, UpdraftAboveTheTouchdownSinkLimitHasNoTouchdown) {
+  RunwayLandingSpec spec = Scenario("A");
+  spec.wind_ned_mps = Eigen::Vector3d(0.0, 0.0, -3.5);
+  const std::string why = TouchdownInfeasibility(spec);
+  EXPECT_NE(why.find("wind_ned_mps[2]"), std::string::npos) << why;
+  EXPECT_NE(why.find("v_final[2]"), std::string::npos) << why;
+  const RunwayLandingResult none = SolveRunwayLanding(spec);
+  EXPECT_EQ(none.ptr.status, scp::Status::kInfeasible);
+  EXPECT_EQ(none.runs, 0);
+  EXPECT_EQ(none.ptr.message, why);
+
+  const RunwayLandingProblem b = BuildRunwayLanding(spec);
+  const scp::PtrResult r = scp::SolvePtr(b.problem, b.mesh, b.z0, b.options);
+  ASSERT_TRUE(scp::HasIterate(r.status)) << r.message;
+  const verify::RunwayCertificate c = verify::VerifyRunwayLanding(
+      b.problem, r.trajectory, RunwayChecksFor(spec),
+      RunwayCertificateOptionsFor(spec));
+  // Every node is at or above the runway's plane; the flight is not.
+  for (const auto& pt : r.trajectory.phases) {
+    for (int k = 0; k < pt.num_nodes(); ++k)
+      EXPECT_LE(pt.x(I::kPd, k), 1e-6) << k;
+  }
+  EXPECT_GT(c.max_below_ground_m, 0.1) << r.message;
+  EXPECT_FALSE(c.passed);
+  EXPECT_NE(c.message.find("below the runway"), std::string::npos) << c.message;
+
+  spec.wind_ned_mps = Eigen::Vector3d(0.0, 0.0, -2.5);
+  EXPECT_EQ(TouchdownInfeasibility(spec), "");
+  const RunwayLandingResult ok = SolveRunwayLanding(spec);
+  ASSERT_EQ(ok.ptr.status, scp::Status::kConverged) << ok.ptr.message;
+  EXPECT_TRUE(ok.certificate.passed) << ok.certificate.message;
+  EXPECT_LE(ok.certificate.max_below_ground_m, 0.1);
+}
+
 }  // namespace
 }  // namespace vertiplan::missions

@@ -102,5 +102,21 @@ TEST(RunwayLandingApi, SolvesACertifiedPlan) {
             PlanStatus::kNotImplemented);
 }
 
+// An updraft above the touchdown limit on w: no_solution at once, with the
+// reason naming the wind and the limit, and no trajectory.
+TEST(RunwayLandingApi, UpdraftWithoutATouchdownIsNoSolution) {
+  PlanRequest req;
+  req.request_id = "t";
+  req.mission_kind = "runway_landing";
+  req.mission = {{"kind", "runway_landing"},
+                 {"scenario", "A"},
+                 {"wind_ned_mps", {0.0, 1.0, -4.0}}};
+  const PlanResponse r = RunwayLandingHandler().Solve(req, {});
+  EXPECT_EQ(r.status, PlanStatus::kNoSolution) << r.message;
+  EXPECT_NE(r.message.find("wind_ned_mps[2]"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("v_final[2]"), std::string::npos) << r.message;
+  EXPECT_FALSE(r.trajectory.contains("phases")) << r.trajectory.dump();
+}
+
 }  // namespace
 }  // namespace vertiplan::api
