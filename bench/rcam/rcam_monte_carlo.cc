@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
           std::string(ToString(r.rules_used)).c_str(), r.runs,
           r.total_iterations, r.ptr.virtual_control, r.ptr.trust_region,
           r.ptr.virtual_control_weight, r.ptr.trust_region_weight,
-          r.certificate.passed ? "passed" : "failed", r.ptr.message.c_str());
+          r.certificate.passed ? "passed" : r.certificate.message.c_str(),
+          r.ptr.message.c_str());
       const auto& pk = r.ptr.virtual_control_peak;
       std::printf("  wind NED %.2f %.2f %.2f m/s\n", c.spec.wind_ned_mps.x(),
                   c.spec.wind_ned_mps.y(), c.spec.wind_ned_mps.z());

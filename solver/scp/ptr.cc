@@ -733,8 +733,14 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
         rec.virtual_control < opt.tolerance_virtual_control &&
         rec.trust_region < opt.tolerance_trust_region;
     // Extrapolation (50), then the candidate's own flow: the next reference,
-    // and with the acceptance test its true merit.
-    ztrial = zbar + opt.extrapolation * (zhat - zbar);
+    // and with the acceptance test its true merit. Not on the converged
+    // step: the linearised defect of zbar + gamma (zhat - zbar) is
+    // (1 - gamma) times the reference's, that of zhat only the remainder.
+    if (converged) {
+      ztrial = zhat;
+    } else {
+      ztrial = zbar + opt.extrapolation * (zhat - zbar);
+    }
     t0 = Clock::now();
     const Defects trial = discretize(ztrial, &iv_trial);
     rec.discretize_time_s = Seconds(t0, Clock::now());

@@ -85,7 +85,8 @@ struct PtrControl {
 // mesh per phase is (34)-(35) by construction). Virtual controls with l1
 // penalty on every dynamics row (and on the continuous-time constraint
 // rows), a quadratic trust-region penalty on all scaled variables,
-// extrapolation (50), stop when J_vc < eps_vc and J_tr < eps_tr. Box bounds,
+// extrapolation (50) except on the step that converges (its subproblem
+// solution is returned), stop when J_vc < eps_vc and J_tr < eps_tr. Box bounds,
 // boundary conditions, linear path constraints and duration bounds are kept
 // exactly; nonconvex path constraints are linearised at the reference.
 // Consecutive phases are joined by their linkages and by control

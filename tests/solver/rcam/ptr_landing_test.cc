@@ -217,15 +217,16 @@ TEST(RunwayLanding, StateTriggeredAlignmentConvergesOnScenarioC) {
   EXPECT_TRUE(rr.certificate.passed) << rr.certificate.message;
 }
 
-// Beyond the paper. Monte Carlo case 36 (around A, seed 1): the paper's
-// rules settle with J_tr -> 0 but J_vc ~ 4e-4 (w_vc = 1e2 is below the
-// multipliers of the last interval's dynamics) until I_max; the robust rules
-// grow w_vc once the step has converged and the run converges, certified,
-// and the default rules fall back to them.
+// Beyond the paper. Monte Carlo case 215 (around C, seed 1): the paper's
+// rules shorten the base leg, fly it by virtual control and settle with
+// J_tr -> 0 but J_vc ~ 4 until I_max; the robust rules (bounded duration
+// step, acceptance test, growing w_vc) converge, certified, and the default
+// rules fall back to them.
 TEST(RunwayLanding, RobustRulesConvergeWherePaperRulesStall) {
   const std::vector<StudyCase> cases = MonteCarloCases(100, 1);
-  ASSERT_EQ(cases[36].index, 36);
-  RunwayLandingSpec spec = cases[36].spec;
+  ASSERT_EQ(cases[215].index, 215);
+  RunwayLandingSpec spec = cases[215].spec;
+  ASSERT_EQ(TouchdownInfeasibility(spec), "");
   spec.rules = PtrRules::kPaper;
   const RunwayLandingResult paper = SolveRunwayLanding(spec);
   EXPECT_EQ(paper.ptr.status, scp::Status::kMaxIterations);
