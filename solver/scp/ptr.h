@@ -46,6 +46,15 @@ struct PtrTimings {
   double total_s = 0.0;
 };
 
+// Where the virtual control of the last accepted subproblem is largest:
+// a dynamics row (state index `row` of interval `interval`) or, with
+// `continuous_time`, a continuous-time constraint integral.
+struct PtrVirtualControlPeak {
+  double value = 0.0;  // |v| in scaled units
+  int phase = -1, interval = -1, row = -1;
+  bool continuous_time = false;
+};
+
 struct PtrResult {
   Status status = Status::kNotRun;
   std::string message = "no solve ran";
@@ -55,6 +64,7 @@ struct PtrResult {
   double objective = 0.0;   // J^d of the returned iterate
   double total_cost = 0.0;  // (49) of the last subproblem
   double virtual_control = 0.0;
+  PtrVirtualControlPeak virtual_control_peak;
   double trust_region = 0.0;
   double max_defect = 0.0;  // max scaled |FOH flow - next node| of z
   double virtual_control_weight = 0.0;  // w_vc at the end (grown if stalled)
@@ -75,7 +85,8 @@ struct PtrControl {
 // mesh per phase is (34)-(35) by construction). Virtual controls with l1
 // penalty on every dynamics row (and on the continuous-time constraint
 // rows), a quadratic trust-region penalty on all scaled variables,
-// extrapolation (50), stop when J_vc < eps_vc and J_tr < eps_tr. Box bounds,
+// extrapolation (50) except on the step that converges (its subproblem
+// solution is returned), stop when J_vc < eps_vc and J_tr < eps_tr. Box bounds,
 // boundary conditions, linear path constraints and duration bounds are kept
 // exactly; nonconvex path constraints are linearised at the reference.
 // Consecutive phases are joined by their linkages and by control

@@ -217,15 +217,16 @@ TEST(RunwayLanding, StateTriggeredAlignmentConvergesOnScenarioC) {
   EXPECT_TRUE(rr.certificate.passed) << rr.certificate.message;
 }
 
-// Beyond the paper. Monte Carlo case 36 (around A, seed 1): the paper's
-// rules settle with J_tr -> 0 but J_vc ~ 4e-4 (w_vc = 1e2 is below the
-// multipliers of the last interval's dynamics) until I_max; the robust rules
-// grow w_vc once the step has converged and the run converges, certified,
-// and the default rules fall back to them.
+// Beyond the paper. Monte Carlo case 215 (around C, seed 1): the paper's
+// rules shorten the base leg, fly it by virtual control and settle with
+// J_tr -> 0 but J_vc ~ 4 until I_max; the robust rules (bounded duration
+// step, acceptance test, growing w_vc) converge, certified, and the default
+// rules fall back to them.
 TEST(RunwayLanding, RobustRulesConvergeWherePaperRulesStall) {
   const std::vector<StudyCase> cases = MonteCarloCases(100, 1);
-  ASSERT_EQ(cases[36].index, 36);
-  RunwayLandingSpec spec = cases[36].spec;
+  ASSERT_EQ(cases[215].index, 215);
+  RunwayLandingSpec spec = cases[215].spec;
+  ASSERT_EQ(TouchdownInfeasibility(spec), "");
   spec.rules = PtrRules::kPaper;
   const RunwayLandingResult paper = SolveRunwayLanding(spec);
   EXPECT_EQ(paper.ptr.status, scp::Status::kMaxIterations);
@@ -310,6 +311,47 @@ TEST(RunwayLanding, ContinuousTimeConstraintReducesInterSampleRoll) {
   EXPECT_LT(ro.certificate.max_roll_excess_nodes_rad, 1e-6);
   EXPECT_GT(ro.certificate.max_roll_excess_rad,
             5.0 * rw.certificate.max_roll_excess_rad);
+}
+
+// With phi = theta = 0 at touchdown the ground's vertical speed there is
+// w + wind_D, so an updraft above v_final[2] leaves only touchdowns reached
+// from below the runway. SolveRunwayLanding says so without solving; xPTR
+// run anyway on the node-wise problem (altitude >= 0 at the nodes only)
+// returns exactly such a plan, and the certificate's dense altitude check
+// catches it. Below the limit the same scenario lands, certified, above
+// ground.
+TEST(RunwayLanding, UpdraftAboveTheTouchdownSinkLimitHasNoTouchdown) {
+  RunwayLandingSpec spec = Scenario("A");
+  spec.wind_ned_mps = Eigen::Vector3d(0.0, 0.0, -3.5);
+  const std::string why = TouchdownInfeasibility(spec);
+  EXPECT_NE(why.find("wind_ned_mps[2]"), std::string::npos) << why;
+  EXPECT_NE(why.find("v_final[2]"), std::string::npos) << why;
+  const RunwayLandingResult none = SolveRunwayLanding(spec);
+  EXPECT_EQ(none.ptr.status, scp::Status::kInfeasible);
+  EXPECT_EQ(none.runs, 0);
+  EXPECT_EQ(none.ptr.message, why);
+
+  const RunwayLandingProblem b = BuildRunwayLanding(spec);
+  const scp::PtrResult r = scp::SolvePtr(b.problem, b.mesh, b.z0, b.options);
+  ASSERT_TRUE(scp::HasIterate(r.status)) << r.message;
+  const verify::RunwayCertificate c = verify::VerifyRunwayLanding(
+      b.problem, r.trajectory, RunwayChecksFor(spec),
+      RunwayCertificateOptionsFor(spec));
+  // Every node is at or above the runway's plane; the flight is not.
+  for (const auto& pt : r.trajectory.phases) {
+    for (int k = 0; k < pt.num_nodes(); ++k)
+      EXPECT_LE(pt.x(I::kPd, k), 1e-6) << k;
+  }
+  EXPECT_GT(c.max_below_ground_m, 0.1) << r.message;
+  EXPECT_FALSE(c.passed);
+  EXPECT_NE(c.message.find("below the runway"), std::string::npos) << c.message;
+
+  spec.wind_ned_mps = Eigen::Vector3d(0.0, 0.0, -2.5);
+  EXPECT_EQ(TouchdownInfeasibility(spec), "");
+  const RunwayLandingResult ok = SolveRunwayLanding(spec);
+  ASSERT_EQ(ok.ptr.status, scp::Status::kConverged) << ok.ptr.message;
+  EXPECT_TRUE(ok.certificate.passed) << ok.certificate.message;
+  EXPECT_LE(ok.certificate.max_below_ground_m, 0.1);
 }
 
 }  // namespace
