@@ -121,6 +121,11 @@ TEST(CruiseDescentHandler, UnflyableMissionIsNoSolutionWithTheEvidence) {
   EXPECT_NE(r.message.find("virtual control"), std::string::npos);
   EXPECT_EQ(r.trajectory["phases"].size(), 2u);
   EXPECT_EQ(r.certificate["passed"], false);
+  // The evidence is the virtual-control form's: the history says which form
+  // each subproblem had, and the last one had slack on the defects.
+  ASSERT_FALSE(r.report["history"].empty());
+  EXPECT_TRUE(r.report["history"].back()["soft_defects"].get<bool>());
+  EXPECT_TRUE(r.report["history"][0]["soft_path_rows"].is_boolean());
 }
 
 TEST(CruiseDescentHandler, CancelledSolveSaysSo) {
