@@ -29,11 +29,11 @@ int RunRcamMonteCarlo(int samples_per_origin, unsigned long long seed,
       "%llu, %d threads, rules %s\n",
       static_cast<int>(cases.size()), samples_per_origin, seed, threads,
       rules.c_str());
-  std::printf("%-28s", "gamma");
+  std::printf("%-40s", "gamma");
   for (const auto& r : rows) std::printf("%16.1f", r.gamma);
   std::printf("\n");
   auto line = [&](const char* name, auto get) {
-    std::printf("%-28s", name);
+    std::printf("%-40s", name);
     for (const auto& r : rows) std::printf("%16s", get(r).c_str());
     std::printf("\n");
   };
