@@ -1,8 +1,7 @@
 #include "solver/missions/runway_landing.h"
 
-#include <cstdio>
-
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <utility>
 

@@ -203,17 +203,25 @@ void FirstOrderHold::EmitLinearizedPathRows(
   }
 }
 
-void FirstOrderHold::Defects(const Eigen::VectorXd& z,
-                             Eigen::Ref<Eigen::VectorXd> d) const {
+void FirstOrderHold::Flow(const Eigen::VectorXd& z, double* d,
+                          double* g) const {
   for (int p = 0; p < layout_.num_phases(); ++p) {
     const int nx = layout_.nx(p);
     Work& w = work_[p];
     for (int i = 1; i < layout_.num_nodes(p); ++i) {
       Propagate(p, z, i, false, w);
-      d.segment(defect_row(p, i), nx) =
-          z.segment(layout_.state(p, i), nx) - w.x_end;
+      if (d) {
+        Eigen::Map<Eigen::VectorXd>(d + defect_row(p, i), nx) =
+            z.segment(layout_.state(p, i), nx) - w.x_end;
+      }
+      if (g) g[path_row(p, i)] = PathRowValue(w.y_end.sum());
     }
   }
+}
+
+void FirstOrderHold::Defects(const Eigen::VectorXd& z,
+                             Eigen::Ref<Eigen::VectorXd> d) const {
+  Flow(z, d.data(), nullptr);
 }
 
 double FirstOrderHold::PathRowValue(double v) const {
@@ -225,29 +233,13 @@ double FirstOrderHold::PathRowValue(double v) const {
 
 void FirstOrderHold::PathRows(const Eigen::VectorXd& z,
                               Eigen::Ref<Eigen::VectorXd> g) const {
-  if (!opt_.ctcs) return;
-  for (int p = 0; p < layout_.num_phases(); ++p) {
-    Work& w = work_[p];
-    for (int i = 1; i < layout_.num_nodes(p); ++i) {
-      Propagate(p, z, i, false, w);
-      g[path_row(p, i)] = PathRowValue(w.y_end.sum());
-    }
-  }
+  if (opt_.ctcs) Flow(z, nullptr, g.data());
 }
 
 void FirstOrderHold::DefectsAndPathRows(const Eigen::VectorXd& z,
                                         Eigen::Ref<Eigen::VectorXd> d,
                                         Eigen::Ref<Eigen::VectorXd> g) const {
-  for (int p = 0; p < layout_.num_phases(); ++p) {
-    const int nx = layout_.nx(p);
-    Work& w = work_[p];
-    for (int i = 1; i < layout_.num_nodes(p); ++i) {
-      Propagate(p, z, i, false, w);
-      d.segment(defect_row(p, i), nx) =
-          z.segment(layout_.state(p, i), nx) - w.x_end;
-      if (opt_.ctcs) g[path_row(p, i)] = PathRowValue(w.y_end.sum());
-    }
-  }
+  Flow(z, d.data(), opt_.ctcs ? g.data() : nullptr);
 }
 
 }  // namespace vertiplan::transcription

@@ -80,6 +80,9 @@ class FirstOrderHold final : public Transcription {
   };
   // Flow of interval i of phase p at z into w.x_end (and w.y_end); with
   // full, its discretisation into w.out.
+  // One propagation of every interval, writing the defects into d and the
+  // path-row values into g where those are not null.
+  void Flow(const Eigen::VectorXd& z, double* d, double* g) const;
   void Propagate(int p, const Eigen::VectorXd& z, int i, bool full,
                  Work& w) const;
 
