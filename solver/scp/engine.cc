@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/conic/solver.h"
+#include "solver/scp/stop_request.h"
 #include "solver/scp/subproblem.h"
 
 namespace vertiplan::scp {
@@ -65,12 +66,6 @@ void MeasureStep(const transcription::VariableLayout& lay,
   }
   *within_tolerance = ok;
   *box_fraction = std::min(frac, 1.0);
-}
-
-Status FromConic(conic::Status s) {
-  if (s == conic::Status::kCancelled) return Status::kCancelled;
-  if (conic::IsInfeasible(s)) return Status::kSubproblemInfeasible;
-  return Status::kSubproblemFailed;
 }
 
 }  // namespace
@@ -223,14 +218,8 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   Status status = Status::kNotRun;
   std::string message;
   for (int it = 1; it <= options.max_iterations; ++it) {
-    if (control.should_cancel && control.should_cancel()) {
-      status = Status::kCancelled;
-      message = "cancelled before iteration " + std::to_string(it);
-      break;
-    }
-    if (control.deadline && Clock::now() >= *control.deadline) {
-      status = Status::kDeadline;
-      message = "deadline reached before iteration " + std::to_string(it);
+    if (StopRequested(control.should_cancel, control.deadline, it, &status,
+                      &message)) {
       break;
     }
     IterationRecord rec;
@@ -307,7 +296,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
         r *= options.shrink;
         continue;
       }
-      status = FromConic(st);
+      status = FromConicStatus(st);
       message = "subproblem " + std::to_string(it) + ": " +
                 std::string(conic::ToString(st)) + " (" +
                 solver.info().message + ")";

@@ -6,6 +6,8 @@
 #include <memory>
 
 #include "solver/conic/solver.h"
+#include "solver/scp/stop_request.h"
+#include "solver/scp/triplet_slots.h"
 #include "solver/transcription/foh.h"
 
 namespace vertiplan::scp {
@@ -19,21 +21,6 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 }
 
 bool Finite(double v) { return std::isfinite(v); }
-
-// Value slot of every triplet in the compressed matrix.
-std::vector<int> Slots(const conic::SparseMatrix& m,
-                       const std::vector<Eigen::Triplet<double>>& trip) {
-  std::vector<int> slots(trip.size());
-  const int* outer = m.outerIndexPtr();
-  const int* inner = m.innerIndexPtr();
-  for (size_t k = 0; k < trip.size(); ++k) {
-    const int c = trip[k].col();
-    const int* b = inner + outer[c];
-    const int* e = inner + outer[c + 1];
-    slots[k] = static_cast<int>(std::lower_bound(b, e, trip[k].row()) - inner);
-  }
-  return slots;
-}
 
 // The convex subproblem in scaled variables: [zhat | dynamics virtual
 // controls (v+, v-) | continuous-time slacks]. Emits entries in a fixed
@@ -108,9 +95,9 @@ class PtrSubproblem {
       qp_.G.setFromTriplets(trip_G_.begin(), trip_G_.end());
       qp_.b = Eigen::Map<Eigen::VectorXd>(b_.data(), b_.size());
       qp_.h = Eigen::Map<Eigen::VectorXd>(h_.data(), h_.size());
-      slot_P_ = Slots(qp_.P, trip_P_);
-      slot_A_ = Slots(qp_.A, trip_A_);
-      slot_G_ = Slots(qp_.G, trip_G_);
+      slot_P_ = TripletSlots(qp_.P, trip_P_);
+      slot_A_ = TripletSlots(qp_.A, trip_A_);
+      slot_G_ = TripletSlots(qp_.G, trip_G_);
       qp_.cones.nonnegative = row_G_;
       qp_.cones.soc.clear();
       assembled_ = true;
@@ -464,12 +451,6 @@ void PtrSubproblem::Emit(
   for (int c = nz_; c < nz_ + nvd_ + nvc_; ++c) G(InRow(0.0), c, -1.0);
 }
 
-Status FromConic(conic::Status s) {
-  if (s == conic::Status::kCancelled) return Status::kCancelled;
-  if (conic::IsInfeasible(s)) return Status::kSubproblemInfeasible;
-  return Status::kSubproblemFailed;
-}
-
 }  // namespace
 
 ocp::Trajectory PtrTrajectory(const ocp::MultiPhaseProblem& problem,
@@ -664,14 +645,8 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
       PtrObjectiveValue(prob, lay, mesh, opt.objective, zbar);
   res.timings.discretize_s += Seconds(t0, Clock::now());
   for (int it = 1; it <= opt.max_iterations; ++it) {
-    if (control.should_cancel && control.should_cancel()) {
-      status = Status::kCancelled;
-      message = "cancelled before iteration " + std::to_string(it);
-      break;
-    }
-    if (control.deadline && Clock::now() >= *control.deadline) {
-      status = Status::kDeadline;
-      message = "deadline reached before iteration " + std::to_string(it);
+    if (StopRequested(control.should_cancel, control.deadline, it, &status,
+                      &message)) {
       break;
     }
     PtrIteration rec;
@@ -712,7 +687,7 @@ PtrResult SolvePtr(const ocp::MultiPhaseProblem& prob,
     res.iterations = it;
     if (!conic::IsSolved(st)) {
       res.history.push_back(rec);
-      status = FromConic(st);
+      status = FromConicStatus(st);
       message = "subproblem " + std::to_string(it) + ": " +
                 std::string(conic::ToString(st)) + " (" +
                 solver.info().message + ")";

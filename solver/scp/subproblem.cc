@@ -3,25 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solver/scp/triplet_slots.h"
+
 namespace vertiplan::scp {
 namespace {
 
 bool Finite(double v) { return std::isfinite(v); }
-
-// Value slot of every triplet in the compressed matrix.
-std::vector<int> Slots(const conic::SparseMatrix& m,
-                       const std::vector<Eigen::Triplet<double>>& trip) {
-  std::vector<int> slots(trip.size());
-  const int* outer = m.outerIndexPtr();
-  const int* inner = m.innerIndexPtr();
-  for (size_t k = 0; k < trip.size(); ++k) {
-    const int c = trip[k].col();
-    const int* b = inner + outer[c];
-    const int* e = inner + outer[c + 1];
-    slots[k] = static_cast<int>(std::lower_bound(b, e, trip[k].row()) - inner);
-  }
-  return slots;
-}
 
 }  // namespace
 
@@ -122,9 +109,9 @@ void Subproblem::Assemble(const Eigen::VectorXd& zbar, double radius_factor) {
     qp_.G.setFromTriplets(trip_G_.begin(), trip_G_.end());
     qp_.b = Eigen::Map<Eigen::VectorXd>(b_.data(), b_.size());
     qp_.h = Eigen::Map<Eigen::VectorXd>(h_.data(), h_.size());
-    slot_P_ = Slots(qp_.P, trip_P_);
-    slot_A_ = Slots(qp_.A, trip_A_);
-    slot_G_ = Slots(qp_.G, trip_G_);
+    slot_P_ = TripletSlots(qp_.P, trip_P_);
+    slot_A_ = TripletSlots(qp_.A, trip_A_);
+    slot_G_ = TripletSlots(qp_.G, trip_G_);
     qp_.cones.nonnegative = nonneg_rows_;
     qp_.cones.soc = soc_dims_;
     assembled_ = true;
