@@ -65,6 +65,21 @@ class PtrSubproblem {
     }
     nvd_ = nvd;
     nvc_ = nvc;
+    // Scratch for the nonconvex rows' derivatives, sized once: Emit runs
+    // every iteration and must not allocate.
+    for (int p = 0; p < lay_.num_phases(); ++p) {
+      const ocp::Phase& ph = prob.phases[p];
+      for (const auto& nc : ph.nonconvex_constraints) {
+        NonconvexScratch w;
+        w.x.resize(lay_.nx(p));
+        w.u.resize(lay_.nu(p));
+        w.p.resize(ph.parameters.size());
+        w.g.resize(nc->size());
+        w.lower = nc->lower();
+        w.upper = nc->upper();
+        nonconvex_.push_back(std::move(w));
+      }
+    }
   }
 
   const VariableLayout& layout() const { return lay_; }
@@ -205,6 +220,11 @@ class PtrSubproblem {
   int cursor_P_ = 0, cursor_A_ = 0, cursor_G_ = 0, row_A_ = 0, row_G_ = 0;
   std::vector<std::pair<int, double>> coeffs_;
   Eigen::VectorXd gval_;
+  struct NonconvexScratch {
+    ocp::Ad1Vector x, u, p, g;
+    Eigen::VectorXd lower, upper;
+  };
+  std::vector<NonconvexScratch> nonconvex_;  // phase by phase, in order
 };
 
 void PtrSubproblem::Emit(
@@ -323,10 +343,12 @@ void PtrSubproblem::Emit(
 
   // ---- Inequalities.
   const double inf = std::numeric_limits<double>::infinity();
+  int scratch_base = 0;  // this phase's first entry of nonconvex_
   for (int p = 0; p < lay_.num_phases(); ++p) {
     const ocp::Phase& ph = prob_.phases[p];
     const int nx = lay_.nx(p), nu = lay_.nu(p), last = lay_.num_nodes(p) - 1;
     for (int k = 0; k <= last; ++k) {
+      int scratch = scratch_base;
       for (int j = 0; j < nx; ++j) {
         const int c = lay_.state(p, k) + j;
         double lo = ph.state_lower[j], up = ph.state_upper[j];
@@ -370,19 +392,25 @@ void PtrSubproblem::Emit(
       }
       // Nonconvex: g(zbar) + dg (z - zbar) in [lower, upper].
       for (const auto& nc : ph.nonconvex_constraints) {
+        NonconvexScratch& w = nonconvex_[scratch++];
         const int ng = nc->size();
         const int n = nx + nu;
-        ocp::Ad1Vector xa(nx), ua(nu), pa(ph.parameters.size()), g(ng);
-        for (int j = 0; j < nx; ++j)
-          xa[j] = ocp::Ad1(zbar[xs + j], Eigen::VectorXd::Unit(n, j));
+        for (int j = 0; j < nx; ++j) {
+          w.x[j].value() = zbar[xs + j];
+          w.x[j].derivatives() = ocp::Ad1Derivatives::Unit(n, j);
+        }
         for (int j = 0; j < nu; ++j) {
-          ua[j] = ocp::Ad1(zbar[us + j], Eigen::VectorXd::Unit(n, nx + j));
+          w.u[j].value() = zbar[us + j];
+          w.u[j].derivatives() = ocp::Ad1Derivatives::Unit(n, nx + j);
         }
-        for (int j = 0; j < pa.size(); ++j) {
-          pa[j] = ocp::Ad1(ph.parameters[j], Eigen::VectorXd::Zero(n));
+        for (int j = 0; j < w.p.size(); ++j) {
+          w.p[j].value() = ph.parameters[j];
+          w.p[j].derivatives() = ocp::Ad1Derivatives::Zero(n);
         }
-        nc->Evaluate(xa, ua, pa, g);
-        const Eigen::VectorXd lo = nc->lower(), up = nc->upper();
+        nc->Evaluate(w.x, w.u, w.p, w.g);
+        const ocp::Ad1Vector& g = w.g;
+        const Eigen::VectorXd& lo = w.lower;
+        const Eigen::VectorXd& up = w.upper;
         for (int r = 0; r < ng; ++r) {
           coeffs_.clear();
           const auto& dg = g[r].derivatives();
@@ -402,6 +430,7 @@ void PtrSubproblem::Emit(
         }
       }
     }
+    scratch_base += static_cast<int>(ph.nonconvex_constraints.size());
     // Durations.
     const ocp::Duration& dur = ph.duration;
     if (!dur.is_fixed()) {
