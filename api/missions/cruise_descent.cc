@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <numbers>
 #include <set>
 
@@ -327,40 +328,95 @@ void CruiseDescentHandler::Validate(const json& request_json,
   CruiseDescentFromRequest(mission, solver, &spec, &opt, errors);
 }
 
-json CruiseDescentTrajectoryJson(const missions::CruiseDescentOutcome& out) {
+namespace {
+
+// The phases of a cruise/descent plan: name, time and the four states, plus
+// the controls of the method that made it (`controls`).
+json PhasesJson(
+    const ocp::Trajectory& t,
+    const std::function<void(const ocp::PhaseTrajectory&, json&)>& controls) {
   json phases = json::array();
   const char* names[2] = {"cruise", "descent"};
-  for (int p = 0; p < out.scp.trajectory.num_phases(); ++p) {
-    const ocp::PhaseTrajectory& ph = out.scp.trajectory.phases[p];
+  const char* st[4] = {"x", "z", "Vx", "Vz"};
+  for (int p = 0; p < t.num_phases(); ++p) {
+    const ocp::PhaseTrajectory& ph = t.phases[p];
     json j;
     j["name"] = p < 2 ? names[p] : std::to_string(p);
     j["t"] = Vec(ph.t);
-    const char* st[4] = {"x", "z", "Vx", "Vz"};
-    for (int i = 0; i < 4; ++i) j[st[i]] = Vec(ph.x.row(i).transpose());
-    Eigen::VectorXd T(ph.num_nodes()), th(ph.num_nodes());
-    for (int k = 0; k < ph.num_nodes(); ++k) {
-      T[k] = std::hypot(ph.u(0, k), ph.u(1, k));
-      th[k] = std::atan2(ph.u(0, k), ph.u(1, k)) * 180.0 / std::numbers::pi;
+    for (int i = 0; i < 4 && i < ph.x.rows(); ++i) {
+      j[st[i]] = Vec(ph.x.row(i).transpose());
     }
-    j["T"] = Vec(T);
-    j["theta_deg"] = Vec(th);
-    j["u1"] = Vec(ph.u.row(0).transpose());
-    j["u2"] = Vec(ph.u.row(1).transpose());
-    if (ph.u.rows() > 2) j["u3"] = Vec(ph.u.row(2).transpose());
+    controls(ph, j);
     phases.push_back(std::move(j));
   }
+  return phases;
+}
+
+json UnitsJson() {
+  return {{"t", "s"},    {"x", "m"}, {"z", "m"},          {"Vx", "m/s"},
+          {"Vz", "m/s"}, {"T", "N"}, {"theta_deg", "deg"}};
+}
+
+// The certificate object of both methods (the same re-integration check);
+// `passed` is the method's verdict on it.
+json CertificateJson(const verify::Certificate& c, bool passed,
+                     double bound_tolerance_rel) {
+  json te, nd;
+  const char* st[4] = {"x", "z", "Vx", "Vz"};
+  for (int i = 0; i < 4; ++i) {
+    te[st[i]] = i < c.terminal_error.size() ? Num(c.terminal_error[i]) : json();
+    nd[st[i]] =
+        i < c.max_node_deviation.size() ? Num(c.max_node_deviation[i]) : json();
+  }
+  double pos = 0.0, vel = 0.0;
+  if (c.terminal_error.size() >= 4) {
+    pos = std::hypot(c.terminal_error[0], c.terminal_error[1]);
+    vel = std::hypot(c.terminal_error[2], c.terminal_error[3]);
+  }
+  return {{"passed", passed},
+          {"message", c.message},
+          {"terminal_position_error_m", Num(pos)},
+          {"terminal_velocity_error_mps", Num(vel)},
+          {"max_bound_violation_rel", Num(c.max_bound_violation_rel)},
+          {"worst_constraint", c.worst_constraint},
+          {"max_bound_violation_planned_rel",
+           Num(c.max_bound_violation_planned_rel)},
+          {"terminal_error", te},
+          {"max_node_deviation", nd},
+          {"dense_points", c.dense_points},
+          {"integrator",
+           {{"method", "dormand_prince_5_4"},
+            {"steps", c.integrator.steps},
+            {"rejected", c.integrator.rejected},
+            {"ok", c.integrator.ok}}},
+          {"thresholds",
+           {{"terminal_position_m", 1.0},
+            {"terminal_velocity_mps", 0.1},
+            {"bound_violation_rel", bound_tolerance_rel}}}};
+}
+
+}  // namespace
+
+json CruiseDescentTrajectoryJson(const missions::CruiseDescentOutcome& out) {
+  json phases = PhasesJson(
+      out.scp.trajectory, [](const ocp::PhaseTrajectory& ph, json& j) {
+        Eigen::VectorXd T(ph.num_nodes()), th(ph.num_nodes());
+        for (int k = 0; k < ph.num_nodes(); ++k) {
+          T[k] = std::hypot(ph.u(0, k), ph.u(1, k));
+          th[k] = std::atan2(ph.u(0, k), ph.u(1, k)) * 180.0 / std::numbers::pi;
+        }
+        j["T"] = Vec(T);
+        j["theta_deg"] = Vec(th);
+        j["u1"] = Vec(ph.u.row(0).transpose());
+        j["u2"] = Vec(ph.u.row(1).transpose());
+        if (ph.u.rows() > 2) j["u3"] = Vec(ph.u.row(2).transpose());
+      });
+  json units = UnitsJson();
+  units["u1"] = "N";
+  units["u2"] = "N";
+  units["u3"] = "N^2";
   return {{"phases", phases},
-          {"units",
-           {{"t", "s"},
-            {"x", "m"},
-            {"z", "m"},
-            {"Vx", "m/s"},
-            {"Vz", "m/s"},
-            {"T", "N"},
-            {"theta_deg", "deg"},
-            {"u1", "N"},
-            {"u2", "N"},
-            {"u3", "N^2"}}},
+          {"units", units},
           {"control_interpolation", "piecewise_linear"}};
 }
 
@@ -437,34 +493,8 @@ json CruiseDescentReportJson(const missions::CruiseDescentSpec& spec,
 }
 
 json CruiseDescentCertificateJson(const missions::CruiseDescentOutcome& out) {
-  const verify::Certificate& c = out.certificate;
-  json te, nd;
-  const char* st[4] = {"x", "z", "Vx", "Vz"};
-  for (int i = 0; i < 4; ++i) {
-    te[st[i]] = i < c.terminal_error.size() ? Num(c.terminal_error[i]) : json();
-    nd[st[i]] =
-        i < c.max_node_deviation.size() ? Num(c.max_node_deviation[i]) : json();
-  }
-  return {{"passed", out.certified},
-          {"message", c.message},
-          {"terminal_position_error_m", Num(out.terminal_position_error_m)},
-          {"terminal_velocity_error_mps", Num(out.terminal_velocity_error_mps)},
-          {"max_bound_violation_rel", Num(c.max_bound_violation_rel)},
-          {"worst_constraint", c.worst_constraint},
-          {"max_bound_violation_planned_rel",
-           Num(c.max_bound_violation_planned_rel)},
-          {"terminal_error", te},
-          {"max_node_deviation", nd},
-          {"dense_points", c.dense_points},
-          {"integrator",
-           {{"method", "dormand_prince_5_4"},
-            {"steps", c.integrator.steps},
-            {"rejected", c.integrator.rejected},
-            {"ok", c.integrator.ok}}},
-          {"thresholds",
-           {{"terminal_position_m", 1.0},
-            {"terminal_velocity_mps", 0.1},
-            {"bound_violation_rel", 1e-6}}}};
+  // The SCP's verdict adds the terminal thresholds to the certificate's own.
+  return CertificateJson(out.certificate, out.certified, 1e-6);
 }
 
 namespace {
@@ -565,33 +595,15 @@ PlanResponse SolveByNlp(const PlanRequest& request,
                         : "; the certificate failed: " + r.certificate.message;
   }
   if (r.is_solved() || !r.trajectory.phases.empty()) {
-    json phases = json::array();
-    const char* names[2] = {"cruise", "descent"};
-    for (int p = 0; p < r.trajectory.num_phases(); ++p) {
-      const ocp::PhaseTrajectory& ph = r.trajectory.phases[p];
-      json j;
-      j["name"] = p < 2 ? names[p] : std::to_string(p);
-      j["t"] = Vec(ph.t);
-      const char* st[4] = {"x", "z", "Vx", "Vz"};
-      for (int i = 0; i < 4 && i < ph.x.rows(); ++i) {
-        j[st[i]] = Vec(ph.x.row(i).transpose());
-      }
-      if (ph.u.rows() >= 2) {
-        j["T"] = Vec(ph.u.row(0).transpose());
-        j["theta_deg"] =
-            Vec(ph.u.row(1).transpose() * (180.0 / std::numbers::pi));
-      }
-      phases.push_back(std::move(j));
-    }
+    json phases =
+        PhasesJson(r.trajectory, [](const ocp::PhaseTrajectory& ph, json& j) {
+          if (ph.u.rows() < 2) return;
+          j["T"] = Vec(ph.u.row(0).transpose());
+          j["theta_deg"] =
+              Vec(ph.u.row(1).transpose() * (180.0 / std::numbers::pi));
+        });
     resp.trajectory = {{"phases", phases},
-                       {"units",
-                        {{"t", "s"},
-                         {"x", "m"},
-                         {"z", "m"},
-                         {"Vx", "m/s"},
-                         {"Vz", "m/s"},
-                         {"T", "N"},
-                         {"theta_deg", "deg"}}},
+                       {"units", UnitsJson()},
                        {"control_interpolation", "hermite_simpson"}};
   }
   json passes = json::array();
@@ -614,24 +626,8 @@ PlanResponse SolveByNlp(const PlanRequest& request,
         {"tolerance", opt.mesh.tolerance},
         {"passes", passes}}},
       {"timings_s", {{"total", Num(r.refinement.total_seconds)}}}};
-  const verify::Certificate& c = r.certificate;
-  double pos = 0.0, vel = 0.0;
-  if (c.terminal_error.size() >= 4) {
-    pos = std::hypot(c.terminal_error[0], c.terminal_error[1]);
-    vel = std::hypot(c.terminal_error[2], c.terminal_error[3]);
-  }
-  resp.certificate = {
-      {"passed", c.passed},
-      {"message", c.message},
-      {"terminal_position_error_m", Num(pos)},
-      {"terminal_velocity_error_mps", Num(vel)},
-      {"max_bound_violation_rel", Num(c.max_bound_violation_rel)},
-      {"worst_constraint", c.worst_constraint},
-      {"dense_points", c.dense_points},
-      {"thresholds",
-       {{"terminal_position_m", 1.0},
-        {"terminal_velocity_mps", 0.1},
-        {"bound_violation_rel", opt.verify.bound_tolerance_rel}}}};
+  resp.certificate = CertificateJson(r.certificate, r.certificate.passed,
+                                     opt.verify.bound_tolerance_rel);
   return resp;
 }
 
