@@ -145,6 +145,44 @@ BENCHMARK(BM_Scenario1QuadraticPaper30)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
+// The transcription stages alone, at scenario 1's converged plan (P5,
+// robust, FOH; its bound-riding nodes exercise the constraint integrals):
+// one linearisation (variational equations of every interval) and one
+// candidate evaluation (flow, defects and path rows).
+struct ConvergedScenario1 {
+  vertiplan::missions::CruiseDescentSetup setup;
+  std::unique_ptr<vertiplan::transcription::FirstOrderHold> tr;
+  Eigen::VectorXd z;
+  ConvergedScenario1() {
+    setup =
+        vertiplan::missions::BuildCruiseDescent(CruiseDescentSpec::Scenario1());
+    tr = std::make_unique<vertiplan::transcription::FirstOrderHold>(
+        setup.problem, setup.mesh);
+    vertiplan::scp::Options o;
+    o.trust_region_state = setup.trust_region_state;
+    o.trust_region_duration = setup.trust_region_duration;
+    o.tolerance_state = setup.tolerance_state;
+    o.tolerance_duration = setup.tolerance_duration;
+    z = vertiplan::scp::Solve(*tr, tr->FromTrajectory(setup.guess), o).z;
+  }
+};
+
+void BM_Scenario1Linearize(benchmark::State& state) {
+  ConvergedScenario1 c;
+  for (auto _ : state) c.tr->Linearize(c.z);
+}
+BENCHMARK(BM_Scenario1Linearize)->Unit(benchmark::kMicrosecond);
+
+void BM_Scenario1Evaluate(benchmark::State& state) {
+  ConvergedScenario1 c;
+  Eigen::VectorXd d(c.tr->num_defects()), g(c.tr->num_path_rows());
+  for (auto _ : state) {
+    c.tr->DefectsAndPathRows(c.z, d, g);
+    benchmark::DoNotOptimize(d.data());
+  }
+}
+BENCHMARK(BM_Scenario1Evaluate)->Unit(benchmark::kMicrosecond);
+
 // The first subproblem of scenario 1 (robust, FOH), by the conic solver and
 // by Ipopt (baseline, same data): time per solve and the objectives.
 struct FirstSubproblem {

@@ -49,8 +49,15 @@ void Ehang184::Linearize(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                          ocp::ConstVectorRef p, ocp::VectorRef f,
                          ocp::MatrixRef A, ocp::MatrixRef B) const {
   Dynamics<double>(x, u, p, f);
-  A.setZero();
-  B.setZero();
+  // Fixed-size blocks: a plain setZero() of a dynamic Ref is a generic loop
+  // that cost more than the rest of this function (the FOH calls it 64 times
+  // per interval).
+  A.topLeftCorner<4, 4>().setZero();
+  if (with_u3_) {
+    B.topLeftCorner<4, 3>().setZero();
+  } else {
+    B.topLeftCorner<4, 2>().setZero();
+  }
   A(0, 2) = 1.0;
   A(1, 3) = 1.0;
   const bool paper = params_.drag_law == DragLaw::kPaper;

@@ -32,6 +32,16 @@ void StateBoxConstraint::Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
   }
 }
 
+void StateBoxConstraint::Value(const Eigen::Ref<const Eigen::VectorXd>& x,
+                               Eigen::Ref<Eigen::VectorXd> h) const {
+  for (size_t i = 0; i < index_.size(); ++i) {
+    const int j = index_[i];
+    const double c = inv_scale_[i];
+    h[2 * i] = (lower_[i] - x[j]) * c + margin_;
+    h[2 * i + 1] = (x[j] - upper_[i]) * c + margin_;
+  }
+}
+
 FohDiscretizer::FohDiscretizer(const ocp::DynamicsModel& model,
                                Eigen::VectorXd parameters, int substeps,
                                const ContinuousConstraint* continuous,

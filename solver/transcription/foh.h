@@ -21,6 +21,9 @@ class ContinuousConstraint {
   virtual void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                         Eigen::Ref<Eigen::VectorXd> h,
                         Eigen::Ref<Eigen::MatrixXd> H) const = 0;
+  // h alone (the flow needs no Jacobian).
+  virtual void Value(const Eigen::Ref<const Eigen::VectorXd>& x,
+                     Eigen::Ref<Eigen::VectorXd> h) const = 0;
 };
 
 // lower_i <= x[index_i] <= upper_i as 2 rows per entry: (lower - x) / scale,
@@ -34,6 +37,8 @@ class StateBoxConstraint final : public ContinuousConstraint {
   void Evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
                 Eigen::Ref<Eigen::VectorXd> h,
                 Eigen::Ref<Eigen::MatrixXd> H) const override;
+  void Value(const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::VectorXd> h) const override;
   // Added to every row: states within `margin` (scaled) of a bound already
   // count as violating (the eVTOL SCP's rows need a gradient on a bound).
   void set_margin(double margin) { margin_ = margin; }

@@ -21,7 +21,7 @@ class Kernel final : public FohKernel {
   static constexpr int kNc = kFixed ? 2 + kNa + 2 * NU : kDyn;
   static constexpr int kNv = kFixed ? kNc - 1 : kDyn;
   using MatZ = Eigen::Matrix<double, NX, kNc>;
-  using MatY = Eigen::MatrixXd;
+  using MatY = Eigen::Matrix<double, kDyn, kFixed ? kNc + LEAD : kDyn>;
   using MatA = Eigen::Matrix<double, NX, NX>;
   using MatB = Eigen::Matrix<double, NX, NU>;
   using MatH = Eigen::Matrix<double, kDyn, NX>;
@@ -41,7 +41,7 @@ class Kernel final : public FohKernel {
         na_(nx_ - lead_),
         nc_(2 + na_ + 2 * nu_) {
     for (auto* m : {&Z_, &Zs_, &K_, &Kacc_}) m->setZero(nx_, nc_);
-    for (auto* m : {&Y_, &Ys_, &KY_, &KYacc_}) m->setZero(nh_, nc_ + lead_);
+    for (auto* m : {&Y_, &KY_, &KYacc_}) m->setZero(nh_, nc_ + lead_);
     for (auto* v : {&x_, &xs_, &k_, &kacc_, &f_}) v->setZero(nx_);
     for (auto* v : {&y_, &ys_, &ky_, &kyacc_, &h_, &q_}) v->setZero(nh_);
     uk_.setZero(nu_);
@@ -64,36 +64,35 @@ class Kernel final : public FohKernel {
     Z_.middleCols(1, na_).bottomRows(na_).setIdentity();
     if (nh_ > 0) Y_.setZero();
     const double h = 1.0 / substeps;
+    // The constraint integrals' derivative depends on Z alone, and is zero
+    // at every stage where no row is violated (most of them): such stages
+    // add nothing to Y, so their KY is neither cleared nor accumulated.
+    bool violated = false;
+    auto accumulate = [&](bool stage_violated, double weight) {
+      if (!stage_violated) return;
+      if (!violated) {
+        KYacc_ = weight * KY_;
+        violated = true;
+      } else {
+        KYacc_ += weight * KY_;
+      }
+    };
     for (int n = 0; n < substeps; ++n) {
       const double t0 = n * h;
-      Rhs(t0, s, Z_, Y_, K_, KY_);
+      violated = false;
+      accumulate(Rhs(t0, s, Z_, K_, KY_), 1.0);
       Kacc_ = K_;
       Zs_ = Z_ + (0.5 * h) * K_;
-      if (nh_ > 0) {
-        KYacc_ = KY_;
-        Ys_ = Y_ + (0.5 * h) * KY_;
-      }
-      Rhs(t0 + 0.5 * h, s, Zs_, Ys_, K_, KY_);
+      accumulate(Rhs(t0 + 0.5 * h, s, Zs_, K_, KY_), 2.0);
       Kacc_ += 2.0 * K_;
       Zs_ = Z_ + (0.5 * h) * K_;
-      if (nh_ > 0) {
-        KYacc_ += 2.0 * KY_;
-        Ys_ = Y_ + (0.5 * h) * KY_;
-      }
-      Rhs(t0 + 0.5 * h, s, Zs_, Ys_, K_, KY_);
+      accumulate(Rhs(t0 + 0.5 * h, s, Zs_, K_, KY_), 2.0);
       Kacc_ += 2.0 * K_;
       Zs_ = Z_ + h * K_;
-      if (nh_ > 0) {
-        KYacc_ += 2.0 * KY_;
-        Ys_ = Y_ + h * KY_;
-      }
-      Rhs(t0 + h, s, Zs_, Ys_, K_, KY_);
+      accumulate(Rhs(t0 + h, s, Zs_, K_, KY_), 1.0);
       Kacc_ += K_;
       Z_ += (h / 6.0) * Kacc_;
-      if (nh_ > 0) {
-        KYacc_ += KY_;
-        Y_ += (h / 6.0) * KYacc_;
-      }
+      if (violated) Y_ += (h / 6.0) * KYacc_;
     }
     FohInterval& o = *out;
     o.x_end = Z_.col(0);
@@ -167,20 +166,29 @@ class Kernel final : public FohKernel {
   }
 
  private:
-  // q = max(h, 0)^2 and its gradient rows G at x.
+  // q = max(h, 0)^2 at x and, when some row is violated (the return value),
+  // the gradient rows G; the Jacobian of h is evaluated only then.
   template <class V>
-  void Violation(const V& x) {
-    ct_->Evaluate(x, h_, H_);
+  bool Violation(const V& x) {
+    ct_->Value(x, h_);
+    bool any = false;
     for (int i = 0; i < nh_; ++i) {
       const double m = h_[i] > 0.0 ? h_[i] : 0.0;
       q_[i] = m * m;
+      any = any || m > 0.0;
+    }
+    if (!any) return false;
+    ct_->Evaluate(x, h_, H_);
+    for (int i = 0; i < nh_; ++i) {
+      const double m = h_[i] > 0.0 ? h_[i] : 0.0;
       G_.row(i) = (2.0 * m) * H_.row(i);
     }
+    return true;
   }
 
-  // Derivative of the packed variational state.
-  void Rhs(double tau, double s, const MatZ& Z, const MatY& Y, MatZ& dZ,
-           MatY& dY) {
+  // Derivative of the packed variational state into dZ and, when a
+  // constraint row is violated (the return value), of Y into dY.
+  bool Rhs(double tau, double s, const MatZ& Z, MatZ& dZ, MatY& dY) {
     u_ = uk_ + tau * duk_;
     model_->Linearize(Z.col(0), u_, params_, f_, A_, B_);
     if constexpr (kFixed) {
@@ -201,11 +209,10 @@ class Kernel final : public FohKernel {
     }
     dZ.col(nc_ - 1) += f_;
     dZ.col(0) = s * f_;
-    (void)Y;
-    if (nh_ == 0) return;
-    Violation(Z.col(0));
+    if (nh_ == 0) return false;
     // Rows with no violation have q = 0 and G = 0: their derivative is
     // zero, and most rows are inactive most of the time.
+    if (!Violation(Z.col(0))) return false;
     dY.setZero();
     for (int i = 0; i < nh_; ++i) {
       if (q_[i] == 0.0) continue;
@@ -216,6 +223,7 @@ class Kernel final : public FohKernel {
       dY.row(i).tail(lead_) = s * G_.row(i).head(lead_);
       dY(i, nc_ - 1) += q_[i];
     }
+    return true;
   }
 
   // The flow alone.
@@ -225,8 +233,11 @@ class Kernel final : public FohKernel {
     model_->Evaluate(x, u_, params_, f_);
     dx = s * f_;
     if (nh_ == 0) return;
-    Violation(x);
-    dy = s * q_;
+    ct_->Value(x, h_);
+    for (int i = 0; i < nh_; ++i) {
+      const double m = h_[i] > 0.0 ? h_[i] : 0.0;
+      dy[i] = s * (m * m);
+    }
   }
 
   const ocp::DynamicsModel* model_;
@@ -234,7 +245,7 @@ class Kernel final : public FohKernel {
   const ContinuousConstraint* ct_;
   int nx_, nu_, nh_, lead_, na_, nc_;
   MatZ Z_, Zs_, K_, Kacc_;
-  MatY Y_, Ys_, KY_, KYacc_;
+  MatY Y_, KY_, KYacc_;
   VecX x_, xs_, k_, kacc_, f_;
   Eigen::VectorXd y_, ys_, ky_, kyacc_, h_, q_;
   VecU uk_, duk_, u_;
