@@ -4,40 +4,15 @@
 
 #include <cmath>
 
+#include "tests/support/model_finite_differences.h"
+
 namespace vertiplan::models {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-// Central finite differences of f about (x, u).
-void FiniteDifferences(const ocp::DynamicsModel& m, const VectorXd& x,
-                       const VectorXd& u, MatrixXd* A, MatrixXd* B) {
-  const VectorXd p(0);
-  const int nx = m.num_states(), nu = m.num_controls();
-  A->resize(nx, nx);
-  B->resize(nx, nu);
-  VectorXd fp(nx), fm(nx);
-  for (int j = 0; j < nx + nu; ++j) {
-    VectorXd xp = x, xm = x, up = u, um = u;
-    const double h = 1e-6 * std::max(1.0, std::abs(j < nx ? x[j] : u[j - nx]));
-    if (j < nx) {
-      xp[j] += h;
-      xm[j] -= h;
-    } else {
-      up[j - nx] += h;
-      um[j - nx] -= h;
-    }
-    m.Evaluate(xp, up, p, fp);
-    m.Evaluate(xm, um, p, fm);
-    const VectorXd col = (fp - fm) / (2 * h);
-    if (j < nx) {
-      A->col(j) = col;
-    } else {
-      B->col(j - nx) = col;
-    }
-  }
-}
+using test_support::ModelFiniteDifferences;
 
 class Ehang184Jacobian
     : public ::testing::TestWithParam<std::tuple<DragLaw, bool>> {};
@@ -57,7 +32,7 @@ TEST_P(Ehang184Jacobian, AnalyticMatchesFiniteDifferencesAndAd) {
     VectorXd f(nx);
     MatrixXd A(nx, nx), B(nx, nu), Afd, Bfd;
     m.Linearize(x, u, p, f, A, B);
-    FiniteDifferences(m, x, u, &Afd, &Bfd);
+    ModelFiniteDifferences(m, x, u, &Afd, &Bfd);
     EXPECT_LT((A - Afd).cwiseAbs().maxCoeff(), 1e-6) << A << "\n" << Afd;
     EXPECT_LT((B - Bfd).cwiseAbs().maxCoeff(), 1e-8);
     // The Ad1 path (the base-class default) gives the same Jacobians.

@@ -4,6 +4,7 @@
 
 #include "solver/models/rcam.h"
 #include "solver/models/rcam_trim.h"
+#include "tests/support/model_finite_differences.h"
 
 namespace vertiplan::models {
 namespace {
@@ -13,33 +14,7 @@ using Eigen::VectorXd;
 using I = RcamIndex;
 constexpr double kDeg = M_PI / 180.0;
 
-void FiniteDifferences(const ocp::DynamicsModel& m, const VectorXd& x,
-                       const VectorXd& u, MatrixXd* A, MatrixXd* B) {
-  const VectorXd p(0);
-  const int nx = m.num_states(), nu = m.num_controls();
-  A->resize(nx, nx);
-  B->resize(nx, nu);
-  VectorXd fp(nx), fm(nx);
-  for (int j = 0; j < nx + nu; ++j) {
-    VectorXd xp = x, xm = x, up = u, um = u;
-    const double h = 1e-6 * std::max(1.0, std::abs(j < nx ? x[j] : u[j - nx]));
-    if (j < nx) {
-      xp[j] += h;
-      xm[j] -= h;
-    } else {
-      up[j - nx] += h;
-      um[j - nx] -= h;
-    }
-    m.Evaluate(xp, up, p, fp);
-    m.Evaluate(xm, um, p, fm);
-    const VectorXd col = (fp - fm) / (2 * h);
-    if (j < nx) {
-      A->col(j) = col;
-    } else {
-      B->col(j - nx) = col;
-    }
-  }
-}
+using test_support::ModelFiniteDifferences;
 
 VectorXd SampleState(int trial) {
   VectorXd x(I::kNumStates);
@@ -71,7 +46,7 @@ TEST_P(RcamJacobian, FixedAdMatchesFiniteDifferencesAndDynamicAd) {
     m.Linearize(x, u, VectorXd(0), f, A, B);
     m.ocp::DynamicsModel::Linearize(x, u, VectorXd(0), f_ad, A_ad, B_ad);
     m.Evaluate(x, u, VectorXd(0), f_plain);
-    FiniteDifferences(m, x, u, &Afd, &Bfd);
+    ModelFiniteDifferences(m, x, u, &Afd, &Bfd);
     EXPECT_LT((f - f_plain).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((A - A_ad).cwiseAbs().maxCoeff(), 1e-12);
     EXPECT_LT((B - B_ad).cwiseAbs().maxCoeff(), 1e-12);
