@@ -5,7 +5,13 @@
 //                                      [--no-ipopt] [--detail]
 //                                      [--filter SUBSTRING]
 //                                      [--refinement-fraction F]
-//                                      [--kernels]
+//                                      [--kernels] [--bounds on|off|both]
+//                                      [--soc-expansion-min-dim K]
+//
+// --bounds both runs every case twice, with the bound rows eliminated from
+// the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
+// and without (the default), one after the other, so both are measured under
+// the same load; --bounds on / off runs only one of them.
 //
 // Times are per-thread CPU time (the benchmark machine is shared, so wall
 // time is noisier; both solvers are single-threaded). Ours: Solve() after one
@@ -60,17 +66,24 @@ struct Options {
   double refinement_fraction = -1.0;
   // Per-call times of the KKT kernels instead of whole solves.
   bool kernels = false;
+  // Settings::eliminate_bounds per run: {false} (the default), {true} or
+  // {false, true}.
+  std::vector<bool> bounds = {false};
+  int expansion_min_dim = 3;  // Settings::soc_expansion_min_dim
 };
 
-void Run(const Case& c, const Options& o) {
+void Run(const Case& c, const Options& o, bool eliminate_bounds) {
   Solver solver;
   Settings settings;
+  settings.eliminate_bounds = eliminate_bounds;
+  settings.soc_expansion_min_dim = o.expansion_min_dim;
+  const std::string name = c.name + (eliminate_bounds ? " [elim]" : "");
   if (o.refinement_fraction >= 0.0) {
     settings.refinement_inexact_fraction = o.refinement_fraction;
   }
   if (solver.Setup(c.problem, settings) != Status::kUnsolved) {
     std::printf("| %s | %s | setup failed: %s |\n", c.group.c_str(),
-                c.name.c_str(), solver.info().message.c_str());
+                name.c_str(), solver.info().message.c_str());
     return;
   }
   std::vector<double> t;
@@ -104,7 +117,7 @@ void Run(const Case& c, const Options& o) {
   }
   std::printf(
       "| %s | %s | %d | %d | %s | %d | %.10g | %.3f | %s | %s | %s | %s |\n",
-      c.group.c_str(), c.name.c_str(), c.problem.num_variables(), in.kkt_dim,
+      c.group.c_str(), name.c_str(), c.problem.num_variables(), in.kkt_dim,
       std::string(ToString(in.status)).c_str(), in.iterations, in.objective,
       ours * 1e3, ip_it.c_str(), ip_obj.c_str(), ip_time.c_str(),
       ratio.c_str());
@@ -144,11 +157,27 @@ int main(int argc, char** argv) {
       o.kernels = true;
     } else if (!std::strcmp(argv[i], "--refinement-fraction") && i + 1 < argc) {
       o.refinement_fraction = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--bounds") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (v == "on") {
+        o.bounds = {true};
+      } else if (v == "off") {
+        o.bounds = {false};
+      } else if (v == "both") {
+        o.bounds = {false, true};
+      } else {
+        std::fprintf(stderr, "--bounds takes on, off or both\n");
+        return 2;
+      }
+    } else if (!std::strcmp(argv[i], "--soc-expansion-min-dim") &&
+               i + 1 < argc) {
+      o.expansion_min_dim = std::max(3, std::atoi(argv[++i]));
     } else {
       std::fprintf(stderr,
                    "usage: conic_bench [--reps N] [--ipopt-reps N] "
                    "[--no-ipopt] [--detail] [--filter SUBSTRING] "
-                   "[--refinement-fraction F] [--kernels]\n");
+                   "[--refinement-fraction F] [--kernels] "
+                   "[--bounds on|off|both] [--soc-expansion-min-dim K]\n");
       return 2;
     }
   }
@@ -178,6 +207,19 @@ int main(int argc, char** argv) {
     }
     cases.push_back({pf.name, "testset", pf.problem});
   }
+  // SCP subproblems of the RCAM Monte Carlo (tests/data/conic/rcam): about
+  // 1600 of their 4100 cone rows are trust-region and variable bounds.
+  for (const char* f : {"sub_237_it6", "sub_10_it19", "sub_19_it42"}) {
+    CbfFile cf;
+    const std::string err = ReadCbfFile(
+        std::string(VERTIPLAN_TEST_DATA_DIR) + "/conic/rcam/" + f + ".cbf.gz",
+        &cf);
+    if (!err.empty()) {
+      std::fprintf(stderr, "%s\n", err.c_str());
+      return 1;
+    }
+    cases.push_back({std::string("rcam ") + f, "scp", cf.problem});
+  }
   if (o.kernels) {
     std::printf(
         "| problem | KKT dim | L nnz | factor [us] | solve, refined [us] "
@@ -187,10 +229,14 @@ int main(int argc, char** argv) {
       if (!o.filter.empty() && c.name.find(o.filter) == std::string::npos) {
         continue;
       }
-      const bench::KernelTimes k = bench::TimeKernels(c.problem, o.reps);
-      std::printf("| %s | %d | %ld | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
-                  c.name.c_str(), k.dim, k.factor_nnz, k.factor_us, k.solve_us,
-                  k.refinements, k.solve2_us, k.solve_norefine_us);
+      for (bool eb : o.bounds) {
+        const bench::KernelTimes k =
+            bench::TimeKernels(c.problem, o.reps, eb, o.expansion_min_dim);
+        std::printf("| %s%s | %d | %ld | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
+                    c.name.c_str(), eb ? " [elim]" : "", k.dim, k.factor_nnz,
+                    k.factor_us, k.solve_us, k.refinements, k.solve2_us,
+                    k.solve_norefine_us);
+      }
     }
     return 0;
   }
@@ -202,7 +248,7 @@ int main(int argc, char** argv) {
     if (!o.filter.empty() && c.name.find(o.filter) == std::string::npos) {
       continue;
     }
-    Run(c, o);
+    for (bool eb : o.bounds) Run(c, o, eb);
   }
   return 0;
 }

@@ -32,7 +32,8 @@ double MedianUs(int reps, F&& f) {
 
 }  // namespace
 
-KernelTimes TimeKernels(const Problem& pr, int reps) {
+KernelTimes TimeKernels(const Problem& pr, int reps, bool eliminate_bounds,
+                        int expansion_min_dim) {
   const int n = pr.num_variables();
   const int p = static_cast<int>(pr.A.rows());
   const int m = pr.cones.rows();
@@ -55,6 +56,8 @@ KernelTimes TimeKernels(const Problem& pr, int reps) {
   KernelTimes out;
   KktSystem kkt, plain;
   KktSystem::Options opt;
+  opt.eliminate_bounds = eliminate_bounds;
+  opt.expansion_min_dim = expansion_min_dim;
   if (!kkt.Setup(pu, ahat, p, cones, opt).empty()) return out;
   opt.refinement_steps = 0;
   if (!plain.Setup(pu, ahat, p, cones, opt).empty()) return out;

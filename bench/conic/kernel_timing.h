@@ -15,6 +15,9 @@ struct KernelTimes {
   double factor_us = 0, solve_us = 0, solve2_us = 0, solve_norefine_us = 0;
   double refinements = 0;  // steps taken by the refined single solve
 };
-KernelTimes TimeKernels(const Problem& problem, int reps);
+// eliminate_bounds, expansion_min_dim: the KktSystem::Options of that name.
+KernelTimes TimeKernels(const Problem& problem, int reps,
+                        bool eliminate_bounds = false,
+                        int expansion_min_dim = 3);
 
 }  // namespace vertiplan::conic::bench

@@ -33,9 +33,10 @@ struct Info {
   double gap = 0.0;
   double setup_time_s = 0.0;
   double solve_time_s = 0.0;
-  int kkt_dim = 0;
-  long kkt_nnz = 0;     // nonzeros of the KKT upper triangle
-  long factor_nnz = 0;  // nonzeros of L (fill)
+  int kkt_dim = 0;              // factored matrix (without eliminated rows)
+  int kkt_eliminated_rows = 0;  // bound rows eliminated from the KKT matrix
+  long kkt_nnz = 0;             // nonzeros of the KKT upper triangle
+  long factor_nnz = 0;          // nonzeros of L (fill)
   std::string kkt_backend;
   // Timings by stage (seconds, last Solve()).
   double equilibration_time_s = 0.0;  // in Setup()

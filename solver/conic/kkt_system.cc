@@ -64,6 +64,41 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   const int nc = p_ + m_;
   if (Ahat.rows() != nc) return "KKT: Ahat rows do not match the cones";
 
+  // Bound rows: orthant rows with exactly one structural nonzero.
+  const int l = cones.nonnegative();
+  bnd_row_.clear();
+  bnd_k_.clear();
+  std::vector<int> row_count(nc, 0), row_k(nc, -1);
+  for (int k = 0; k < Ahat.outerIndexPtr()[Ahat.outerSize()]; ++k) {
+    const int r = Ahat.innerIndexPtr()[k];
+    row_count[r]++;
+    row_k[r] = k;
+  }
+  kidx_.assign(nc, -1);
+  int kept = 0;
+  for (int r = 0; r < nc; ++r) {
+    const bool orthant = r >= p_ && r < p_ + l;
+    if (options_.eliminate_bounds && orthant && row_count[r] == 1) {
+      bnd_row_.push_back(r - p_);
+      bnd_k_.push_back(row_k[r]);
+    } else {
+      kidx_[r] = n_ + kept++;
+    }
+  }
+  nb_ = static_cast<int>(bnd_row_.size());
+  // Column of each bound's nonzero.
+  std::vector<int> bnd_col(nb_, -1);
+  {
+    std::vector<int> k_to_b(Ahat.nonZeros() > 0 ? Ahat.nonZeros() : 0, -1);
+    for (int b = 0; b < nb_; ++b) k_to_b[bnd_k_[b]] = b;
+    for (int j = 0; j < Ahat.outerSize(); ++j) {
+      for (int k = Ahat.outerIndexPtr()[j]; k < Ahat.outerIndexPtr()[j + 1];
+           ++k) {
+        if (k_to_b[k] >= 0) bnd_col[k_to_b[k]] = j;
+      }
+    }
+  }
+
   const int nsoc = cones.num_soc();
   soc_expanded_.assign(nsoc, -1);
   int nexp = 0;
@@ -72,7 +107,8 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
       soc_expanded_[c] = nexp++;
     }
   }
-  dim_ = n_ + nc + 2 * nexp;
+  const int nkept = n_ + kept;  // x and the kept constraint rows
+  dim_ = nkept + 2 * nexp;
 
   // Entries of the upper triangle in the original order; slot = index.
   std::vector<std::pair<int, int>> entries;
@@ -100,7 +136,8 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   for (int j = 0; j < Ahat.outerSize(); ++j) {
     for (int k = Ahat.outerIndexPtr()[j]; k < Ahat.outerIndexPtr()[j + 1];
          ++k) {
-      amap_[k] = add(j, n_ + Ahat.innerIndexPtr()[k]);
+      const int ki = kidx_[Ahat.innerIndexPtr()[k]];
+      if (ki >= 0) amap_[k] = add(j, ki);
     }
   }
   soc_block_start_.assign(nsoc + 1, 0);
@@ -113,7 +150,8 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   for (int c = 0; c < nsoc; ++c) {
     soc_block_start_[c] = static_cast<int>(block_slots_.size());
     const int k = cones.soc_dim(c);
-    const int base = n_ + p_ + cones.soc_offset(c);
+    // SOC rows are never eliminated and follow the orthant: contiguous.
+    const int base = kidx_[p_ + cones.soc_offset(c)];
     const int e = soc_expanded_[c];
     if (e < 0) {
       for (int col = 1; col < k; ++col) {
@@ -122,7 +160,7 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
         }
       }
     } else {
-      const int dv = n_ + nc + 2 * e;
+      const int dv = nkept + 2 * e;
       const int du = dv + 1;
       exp_vslot_start_[e] = static_cast<int>(exp_slots_.size());
       for (int r = 1; r < k; ++r) exp_slots_.push_back(add(base + r, dv));
@@ -137,21 +175,45 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   // Signs and static shifts in the original order.
   std::vector<signed char> sign0(dim_, -1);
   for (int j = 0; j < n_; ++j) sign0[j] = 1;
-  for (int e = 0; e < nexp; ++e) sign0[n_ + nc + 2 * e + 1] = 1;
+  for (int e = 0; e < nexp; ++e) sign0[nkept + 2 * e + 1] = 1;
 
-  // Fill-reducing ordering on the symmetric pattern.
-  SparseMatrix pattern(dim_, dim_);
+  // Fill-reducing ordering on the pattern of the FULL matrix, in the index
+  // order used without elimination, then restricted to the kept rows: the
+  // ordering (and so the factor and its roundoff) is the one the full matrix
+  // gets, minus the bound rows, which minimum degree takes first anyway.
+  const int full_dim = dim_ + nb_;
+  std::vector<int> full_index(dim_);
+  for (int j = 0; j < n_; ++j) full_index[j] = j;
+  for (int r = 0; r < nc; ++r) {
+    if (kidx_[r] >= 0) full_index[kidx_[r]] = n_ + r;
+  }
+  for (int i = nkept; i < dim_; ++i) full_index[i] = i + nb_;
+  SparseMatrix pattern(full_dim, full_dim);
   {
     std::vector<Eigen::Triplet<double, int>> trip;
-    trip.reserve(entries.size());
-    for (const auto& [i, j] : entries) trip.emplace_back(i, j, 1.0);
+    trip.reserve(entries.size() + 2 * nb_);
+    for (const auto& [i, j] : entries) {
+      trip.emplace_back(full_index[i], full_index[j], 1.0);
+    }
+    for (int b = 0; b < nb_; ++b) {
+      const int r = n_ + p_ + bnd_row_[b];
+      trip.emplace_back(bnd_col[b], r, 1.0);
+      trip.emplace_back(r, r, 1.0);
+    }
     pattern.setFromTriplets(trip.begin(), trip.end());
   }
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
   Eigen::AMDOrdering<int> amd;
   amd(pattern, perm);
+  std::vector<int> full_pos(full_dim, 0);
+  for (int k = 0; k < full_dim; ++k) full_pos[perm.indices()[k]] = k;
+  std::vector<int> by_pos(dim_);
+  std::iota(by_pos.begin(), by_pos.end(), 0);
+  std::sort(by_pos.begin(), by_pos.end(), [&](int a, int b) {
+    return full_pos[full_index[a]] < full_pos[full_index[b]];
+  });
   newpos_.assign(dim_, 0);
-  for (int k = 0; k < dim_; ++k) newpos_[perm.indices()[k]] = k;
+  for (int k = 0; k < dim_; ++k) newpos_[by_pos[k]] = k;
 
   // Permuted upper pattern with sorted rows; slot -> position.
   const int nnz = static_cast<int>(entries.size());
@@ -194,6 +256,16 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   remap(exp_vdiag_);
   remap(exp_udiag_);
   values_.assign(nnz, 0.0);
+  fvalues_.assign(nb_ > 0 ? nnz : 0, 0.0);
+  bnd_px_.assign(nb_, 0);
+  bnd_slot_.assign(nb_, 0);
+  for (int b = 0; b < nb_; ++b) {
+    bnd_px_[b] = newpos_[bnd_col[b]];
+    bnd_slot_[b] = diag_[bnd_col[b]];
+  }
+  bnd_g_.assign(nb_, 0.0);
+  bnd_h_.assign(nb_, 1.0);
+  bnd_inv_.assign(nb_, 1.0);
   signs_.assign(dim_, 1);
   shift_.assign(dim_, 0.0);
   for (int i = 0; i < dim_; ++i) {
@@ -205,6 +277,10 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     r.x.assign(dim_, 0.0);
     r.r.assign(dim_, 0.0);
     r.dx.assign(dim_, 0.0);
+    r.bb.assign(nb_, 0.0);
+    r.zb.assign(nb_, 0.0);
+    r.rb.assign(nb_, 0.0);
+    r.dzb.assign(nb_, 0.0);
   }
 
   if (use_eigen_) {
@@ -244,21 +320,23 @@ void KktSystem::FillData(const SparseMatrix& P, const SparseMatrix& Ahat) {
     if (s >= 0) values_[s] += P.valuePtr()[k];
   }
   for (int k = 0; k < static_cast<int>(amap_.size()); ++k) {
-    values_[amap_[k]] = Ahat.valuePtr()[k];
+    if (amap_[k] >= 0) values_[amap_[k]] = Ahat.valuePtr()[k];
   }
-  for (int r = 0; r < p_; ++r) values_[diag_[n_ + r]] = -eps;
+  for (int b = 0; b < nb_; ++b) bnd_g_[b] = Ahat.valuePtr()[bnd_k_[b]];
+  for (int r = 0; r < p_; ++r) values_[diag_[kidx_[r]]] = -eps;
 }
 
 bool KktSystem::FillCones(const ConeSet& cones) {
   const double eps = options_.static_reg;
-  const int base = n_ + p_;
   for (int i = 0; i < cones.nonnegative(); ++i) {
-    values_[diag_[base + i]] = -(cones.OrthantH(i) + eps);
+    const int ki = kidx_[p_ + i];
+    if (ki >= 0) values_[diag_[ki]] = -(cones.OrthantH(i) + eps);
   }
+  for (int b = 0; b < nb_; ++b) bnd_h_[b] = cones.OrthantH(bnd_row_[b]);
   bool ok = true;
   for (int c = 0; c < cones.num_soc(); ++c) {
     const int k = cones.soc_dim(c);
-    const int off = base + cones.soc_offset(c);
+    const int off = kidx_[p_ + cones.soc_offset(c)];
     const int e = soc_expanded_[c];
     if (e < 0) {
       int t = soc_block_start_[c];
@@ -297,21 +375,30 @@ bool KktSystem::FillCones(const ConeSet& cones) {
 }
 
 bool KktSystem::Factor() {
+  const double* fv = values_.data();
+  if (nb_ > 0) {
+    // The Schur complement of the regularised bound rows.
+    const double eps = options_.static_reg;
+    std::copy(values_.begin(), values_.end(), fvalues_.begin());
+    for (int b = 0; b < nb_; ++b) {
+      bnd_inv_[b] = 1.0 / (bnd_h_[b] + eps);
+      fvalues_[bnd_slot_[b]] += bnd_g_[b] * bnd_g_[b] * bnd_inv_[b];
+    }
+    fv = fvalues_.data();
+  }
   if (use_eigen_) {
-    std::copy(values_.begin(), values_.end(), eigen_matrix_.valuePtr());
+    std::copy(fv, fv + values_.size(), eigen_matrix_.valuePtr());
     eigen_->factorize(eigen_matrix_);
     regularised_ = 0;
     eigen_factorized_ = eigen_->info() == Eigen::Success;
     return eigen_factorized_;
   }
-  regularised_ =
-      ldl_.Factor(values_.data(), signs_.data(), options_.dynamic_eps,
-                  options_.dynamic_delta, relative_pivoting_);
+  regularised_ = ldl_.Factor(fv, signs_.data(), options_.dynamic_eps,
+                             options_.dynamic_delta, relative_pivoting_);
   if (regularised_ < 0 && !relative_pivoting_) {
     relative_pivoting_ = true;
-    regularised_ =
-        ldl_.Factor(values_.data(), signs_.data(), options_.dynamic_eps,
-                    options_.dynamic_delta, true);
+    regularised_ = ldl_.Factor(fv, signs_.data(), options_.dynamic_eps,
+                               options_.dynamic_delta, true);
   }
   return regularised_ >= 0;
 }
@@ -370,14 +457,44 @@ void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
   const int nc = p_ + m_;
   double* b = r->b.data();
   for (int i = 0; i < n_; ++i) b[newpos_[i]] = rx[i];
-  for (int i = 0; i < nc; ++i) b[newpos_[n_ + i]] = rz[i];
-  for (int i = n_ + nc; i < dim_; ++i) b[newpos_[i]] = 0.0;
+  for (int i = 0; i < nc; ++i) {
+    if (kidx_[i] >= 0) b[newpos_[kidx_[i]]] = rz[i];
+  }
+  for (int i = n_ + nc - nb_; i < dim_; ++i) b[newpos_[i]] = 0.0;
+  for (int k = 0; k < nb_; ++k) r->bb[k] = rz[p_ + bnd_row_[k]];
 }
 
 void KktSystem::Store(const Rhs& r, double* x, double* z) const {
   const int nc = p_ + m_;
   for (int i = 0; i < n_; ++i) x[i] = r.x[newpos_[i]];
-  for (int i = 0; i < nc; ++i) z[i] = r.x[newpos_[n_ + i]];
+  for (int i = 0; i < nc; ++i) {
+    if (kidx_[i] >= 0) z[i] = r.x[newpos_[kidx_[i]]];
+  }
+  for (int k = 0; k < nb_; ++k) z[p_ + bnd_row_[k]] = r.zb[k];
+}
+
+void KktSystem::ReduceRhs(const double* rb, double* v) const {
+  for (int k = 0; k < nb_; ++k)
+    v[bnd_px_[k]] += bnd_g_[k] * rb[k] * bnd_inv_[k];
+}
+
+void KktSystem::RecoverBounds(const double* v, const double* rb,
+                              double* zb) const {
+  for (int k = 0; k < nb_; ++k) {
+    zb[k] = (bnd_g_[k] * v[bnd_px_[k]] - rb[k]) * bnd_inv_[k];
+  }
+}
+
+double KktSystem::Residual(const Rhs& q, const double* x, const double* zb,
+                           double* r, double* rb) const {
+  // r already holds the reduced matrix times x; add the bound rows' columns
+  // and rows of the full unregularised matrix.
+  for (int k = 0; k < nb_; ++k) {
+    r[bnd_px_[k]] += bnd_g_[k] * zb[k];
+    rb[k] = bnd_g_[k] * x[bnd_px_[k]] - bnd_h_[k] * zb[k];
+  }
+  const double e = SubtractNorm(q.b.data(), r, dim_);
+  return nb_ > 0 ? std::max(e, SubtractNorm(q.bb.data(), rb, nb_)) : e;
 }
 
 void KktSystem::SolveInPlace(double* v) {
@@ -395,7 +512,12 @@ void KktSystem::SolveRefine(int count) {
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
     r.x = r.b;
+    // The norm of the full right-hand side (bound rows included).
     r.rhs_norm = InfNorm(r.b.data(), dim_);
+    if (nb_ > 0) {
+      r.rhs_norm = std::max(r.rhs_norm, InfNorm(r.bb.data(), nb_));
+      ReduceRhs(r.bb.data(), r.x.data());
+    }
     // The caller's bound is capped far below the 1e-3 relative residual at
     // which the solver treats a solve as failed.
     r.tol = std::max(
@@ -405,17 +527,21 @@ void KktSystem::SolveRefine(int count) {
   }
   if (fused) {
     ldl_.Solve2(rhs_[0].x.data(), rhs_[1].x.data());
+    for (int c = 0; c < count; ++c) {
+      RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
+    }
     MulUnshifted2(rhs_[0].x.data(), rhs_[0].r.data(), rhs_[1].x.data(),
                   rhs_[1].r.data());
   } else {
     for (int c = 0; c < count; ++c) {
       SolveInPlace(rhs_[c].x.data());
+      RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
       MulUnshifted(rhs_[c].x.data(), rhs_[c].r.data());
     }
   }
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
-    r.err = SubtractNorm(r.b.data(), r.r.data(), dim_);
+    r.err = Residual(r, r.x.data(), r.zb.data(), r.r.data(), r.rb.data());
     r.active = r.err > r.tol && options_.refinement_steps > 0;
   }
   // Refinement against the unregularised matrix: stop at the tolerance,
@@ -427,7 +553,10 @@ void KktSystem::SolveRefine(int count) {
       if (rhs_[c].active) act[na++] = &rhs_[c];
     }
     if (na == 0) break;
-    for (int a = 0; a < na; ++a) act[a]->dx = act[a]->r;
+    for (int a = 0; a < na; ++a) {
+      act[a]->dx = act[a]->r;
+      ReduceRhs(act[a]->rb.data(), act[a]->dx.data());
+    }
     if (na == 2 && !use_eigen_) {
       ldl_.Solve2(act[0]->dx.data(), act[1]->dx.data());
     } else {
@@ -435,7 +564,9 @@ void KktSystem::SolveRefine(int count) {
     }
     for (int a = 0; a < na; ++a) {
       Rhs& r = *act[a];
+      RecoverBounds(r.dx.data(), r.rb.data(), r.dzb.data());
       for (int i = 0; i < dim_; ++i) r.dx[i] += r.x[i];
+      for (int k = 0; k < nb_; ++k) r.dzb[k] += r.zb[k];
     }
     // r is free once dx holds the candidate; reuse it for its residual.
     if (na == 2) {
@@ -446,7 +577,8 @@ void KktSystem::SolveRefine(int count) {
     }
     for (int a = 0; a < na; ++a) {
       Rhs& r = *act[a];
-      const double err_new = SubtractNorm(r.b.data(), r.r.data(), dim_);
+      const double err_new =
+          Residual(r, r.dx.data(), r.dzb.data(), r.r.data(), r.rb.data());
       ++r.steps;
       if (!(err_new < r.err)) {
         // Not better: keep x.
@@ -454,6 +586,7 @@ void KktSystem::SolveRefine(int count) {
         continue;
       }
       std::swap(r.x, r.dx);
+      std::swap(r.zb, r.dzb);
       const double ratio = r.err / err_new;
       r.err = err_new;
       r.active =

@@ -19,6 +19,15 @@ namespace vertiplan::conic {
 // AMD ordering, symbolic analysis and LDL' factorisation, and solves with
 // iterative refinement against the unregularised matrix.
 //
+// Orthant rows of Ahat with exactly one nonzero g in column j (variable
+// bounds) can be eliminated (Options::eliminate_bounds): row i of the
+// regularised system, g x_j - (H_i + eps) z_i = r_i, gives
+// z_i = (g x_j - r_i) / (H_i + eps), so the factored matrix keeps only the
+// other rows and gets g^2 / (H_i + eps) added to its (j, j) entry. The
+// refinement still computes the residual of the FULL unregularised system
+// (bound rows included, explicitly, in O(#bounds)), so its tolerances and the
+// residual Solve() returns mean what they meant without elimination.
+//
 // Setup() does all analysis and allocation; the Fill*(), Factor() and
 // Solve() members do not allocate (backend "ldl").
 class KktSystem {
@@ -26,6 +35,7 @@ class KktSystem {
   struct Options {
     std::string backend = "ldl";  // "ldl" or "eigen"
     int expansion_min_dim = 3;
+    bool eliminate_bounds = false;  // Settings::eliminate_bounds
     double static_reg = 1e-8;
     double dynamic_eps = 1e-13;
     double dynamic_delta = 2e-7;
@@ -77,13 +87,16 @@ class KktSystem {
   double last_rhs_norm() const { return last_rhs_norm_; }
 
   int n() const { return n_; }
+  // Dimension of the factored matrix (eliminated bound rows excluded).
   int dim() const { return dim_; }
+  int eliminated_rows() const { return nb_; }
   long kkt_nnz() const { return static_cast<long>(rows_.size()); }
   long factor_nnz() const;
   int regularised_pivots() const { return regularised_; }
   const std::string& backend() const { return options_.backend; }
   // The stored matrix in the original order (upper triangle, values incl.
-  // the static regularisation): for tests.
+  // the static regularisation, without eliminated rows and without their
+  // diagonal contributions): for tests.
   SparseMatrix Matrix() const;
   // Refinement steps taken by the last Solve().
   double Refinements() const { return last_refinements_; }
@@ -94,8 +107,11 @@ class KktSystem {
   void MulUnshifted2(const double* x1, double* y1, const double* x2,
                      double* y2) const;
   // One right-hand side in permuted order with its refinement state.
+  // Bound rows: bb their right-hand side, zb, rb, dzb their parts of x, r,
+  // dx.
   struct Rhs {
     std::vector<double> b, x, r, dx;
+    std::vector<double> bb, zb, rb, dzb;
     double err = 0.0, rhs_norm = 0.0, tol = 0.0;
     int steps = 0;
     bool active = false;
@@ -105,6 +121,14 @@ class KktSystem {
   // Solves and refines rhs_[0 .. count).
   void SolveRefine(int count);
   void SolveInPlace(double* v);
+  // Bound rows: v (reduced, permuted) += g rb / (H + eps) on their columns.
+  void ReduceRhs(const double* rb, double* v) const;
+  // zb = (g v_j - rb) / (H + eps).
+  void RecoverBounds(const double* v, const double* rb, double* zb) const;
+  // Residual of the full unregularised system at (x, zb) against (b, bb),
+  // into (r, rb); returns its inf-norm.
+  double Residual(const Rhs& q, const double* x, const double* zb, double* r,
+                  double* rb) const;
 
   Options options_;
   int n_ = 0, p_ = 0, m_ = 0, dim_ = 0;
@@ -123,7 +147,16 @@ class KktSystem {
   // and their diagonal indices.
   std::vector<int> exp_vslot_start_, exp_uslot_start_, exp_slots_;
   std::vector<int> exp_vdiag_, exp_udiag_;
-  int zero_rows_ = 0;
+  // Constraint row (0 .. p+m) -> index in the unpermuted KKT order, or -1
+  // for an eliminated bound row.
+  std::vector<int> kidx_;
+  // Eliminated bound rows: orthant row, Ahat value index, permuted position
+  // of x_j, slot of the (j, j) entry; value g, H (unregularised) and
+  // 1 / (H + eps) as of the last FillData / FillCones / Factor.
+  int nb_ = 0;
+  std::vector<int> bnd_row_, bnd_k_, bnd_px_, bnd_slot_;
+  std::vector<double> bnd_g_, bnd_h_, bnd_inv_;
+  std::vector<double> fvalues_;  // values_ plus the bound contributions
 
   SparseLdl ldl_;
   std::unique_ptr<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper,

@@ -34,6 +34,17 @@ struct Settings {
   // cancellation (OCP benchmark: 483 regularised pivots and 16 iterations
   // with dense 4-blocks, none and 12 expanded).
   int soc_expansion_min_dim = 3;
+  // Orthant rows of G with a single nonzero (variable bounds) are eliminated
+  // from the factored KKT matrix: each adds g^2 / (W_i^2 + eps) to a diagonal
+  // entry, and its z is recovered from x after the solve; the refinement
+  // still drives the residual of the full unregularised system. Same
+  // ordering and, in exact arithmetic, the same factor and iterates; a
+  // smaller matrix (OCP 100/4/3: KKT dimension 2087 -> 1691). Default false:
+  // the gain is small (minimum degree already eliminates these rows first;
+  // measured 2-5 % on the KKT kernels, docs/conic.md), and the roundoff
+  // change flips two RCAM subproblem dumps (sub_10_it19, sub_19_it42) that
+  // are as sensitive to a 1e-9 relative change of static_regularization.
+  bool eliminate_bounds = false;
   // Refinement stops when the residual is below abs + rel * ||rhs||_inf.
   double refinement_abs_tol = 1e-12;
   double refinement_rel_tol = 1e-13;

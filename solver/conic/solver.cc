@@ -744,6 +744,7 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   KktSystem::Options ko;
   ko.backend = settings.kkt_backend;
   ko.expansion_min_dim = settings.soc_expansion_min_dim;
+  ko.eliminate_bounds = settings.eliminate_bounds;
   ko.static_reg = settings.static_regularization;
   ko.dynamic_eps = settings.dynamic_regularization_eps;
   ko.dynamic_delta = settings.dynamic_regularization_delta;
@@ -776,6 +777,7 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   im.info.history.reserve(settings.max_iterations + 1);
   im.info.kkt_dim = im.kkt.dim();
   im.info.kkt_nnz = im.kkt.kkt_nnz();
+  im.info.kkt_eliminated_rows = im.kkt.eliminated_rows();
   im.info.factor_nnz = im.kkt.factor_nnz();
   im.info.kkt_backend = im.kkt.backend();
   im.info.equilibration_time_s = Seconds(t1, t2);

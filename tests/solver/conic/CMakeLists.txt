@@ -7,7 +7,7 @@ add_library(conic_test_support STATIC test_support.cc random_problems.cc
 target_link_libraries(conic_test_support PUBLIC vertiplan_solver)
 
 vertiplan_add_gtest(NAME conic_unit_test
-  SOURCES cone_set_test.cc kkt_system_test.cc
+  SOURCES cone_set_test.cc kkt_system_test.cc kkt_bounds_test.cc
   LIBS conic_test_support
   LABELS conic)
 vertiplan_add_gtest(NAME conic_testsets_test

@@ -59,9 +59,17 @@ TEST(NoAllocation, CounterWorks) {
             1);
 }
 
-void CheckProblem(const Problem& pr) {
+void CheckProblem(const Problem& pr, bool eliminate_bounds = false) {
   Solver solver;
-  ASSERT_EQ(solver.Setup(pr, Settings()), Status::kUnsolved);
+  Settings settings;
+  settings.eliminate_bounds = eliminate_bounds;
+  ASSERT_EQ(solver.Setup(pr, settings), Status::kUnsolved);
+  // With elimination the paths below include the bound-row recovery.
+  if (eliminate_bounds) {
+    EXPECT_GT(solver.info().kkt_eliminated_rows, 0);
+  } else {
+    EXPECT_EQ(solver.info().kkt_eliminated_rows, 0);
+  }
   Status first = Status::kUnsolved, second = Status::kUnsolved;
   EXPECT_EQ(AllocationsDuring([&] { first = solver.Solve(); }), 0);
   EXPECT_EQ(AllocationsDuring([&] { second = solver.Solve(); }), 0);
@@ -89,6 +97,10 @@ TEST(NoAllocation, RandomSocpWithLargeConeSolveAndUpdates) {
 
 TEST(NoAllocation, OcpShapedSolveAndUpdates) {
   CheckProblem(bench::MakeOcpSocp({60, 6, 3, 1}));
+}
+
+TEST(NoAllocation, OcpShapedWithBoundRowsEliminated) {
+  CheckProblem(bench::MakeOcpSocp({60, 6, 3, 1}), true);
 }
 
 TEST(NoAllocation, CancelCallbackAndInfeasibleExitDoNotAllocate) {

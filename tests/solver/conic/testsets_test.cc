@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "solver/conic/qpsoc_reader.h"
@@ -46,16 +47,20 @@ double ObjectiveTolerance(const ProblemFile& f) {
   return tol;
 }
 
-class TestSet : public ::testing::TestWithParam<std::string> {};
+// (file, Settings::eliminate_bounds): the default and the full-KKT baseline
+// must both pass.
+class TestSet : public ::testing::TestWithParam<std::tuple<std::string, bool>> {
+};
 
 TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
-  const fs::path path =
-      fs::path(VERTIPLAN_TEST_DATA_DIR) / "testsets" / GetParam();
+  const std::string& file = std::get<0>(GetParam());
+  const fs::path path = fs::path(VERTIPLAN_TEST_DATA_DIR) / "testsets" / file;
   ProblemFile f;
   ASSERT_EQ(ReadQpsocFile(path.string(), &f), "");
   ASSERT_FALSE(f.expected_status.empty());
   Settings settings;
   settings.max_iterations = 200;
+  settings.eliminate_bounds = std::get<1>(GetParam());
   Solver solver;
   ASSERT_EQ(solver.Setup(f.problem, settings), Status::kUnsolved)
       << solver.info().message;
@@ -63,7 +68,8 @@ TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
   const Info& info = solver.info();
   const Solution& sol = solver.solution();
   RecordProperty("iterations", info.iterations);
-  std::printf("%-40s %-18s it %3d obj %.10g\n", GetParam().c_str(),
+  std::printf("%-40s %-5s %-18s it %3d obj %.10g\n", file.c_str(),
+              settings.eliminate_bounds ? "elim" : "full",
               std::string(ToString(st)).c_str(), info.iterations,
               info.objective);
   if (f.expected_status == "optimal") {
@@ -101,15 +107,19 @@ TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
   }
 }
 
-std::string TestName(const ::testing::TestParamInfo<std::string>& info) {
-  std::string s = info.param;
+std::string TestName(
+    const ::testing::TestParamInfo<std::tuple<std::string, bool>>& info) {
+  std::string s = std::get<0>(info.param) +
+                  (std::get<1>(info.param) ? "_eliminated" : "_full_kkt");
   for (char& c : s) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   }
   return s;
 }
 
-INSTANTIATE_TEST_SUITE_P(Qpsoc, TestSet, ::testing::ValuesIn(QpsocFiles()),
+INSTANTIATE_TEST_SUITE_P(Qpsoc, TestSet,
+                         ::testing::Combine(::testing::ValuesIn(QpsocFiles()),
+                                            ::testing::Bool()),
                          TestName);
 
 }  // namespace
