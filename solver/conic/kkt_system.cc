@@ -66,14 +66,19 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
 
   // Bound rows: orthant rows with exactly one structural nonzero.
   const int l = cones.nonnegative();
+  std::vector<int> row_count(nc, 0), row_k(nc, -1), row_col(nc, -1);
+  for (int j = 0; j < Ahat.outerSize(); ++j) {
+    for (int k = Ahat.outerIndexPtr()[j]; k < Ahat.outerIndexPtr()[j + 1];
+         ++k) {
+      const int r = Ahat.innerIndexPtr()[k];
+      row_count[r]++;
+      row_k[r] = k;
+      row_col[r] = j;
+    }
+  }
   bnd_row_.clear();
   bnd_k_.clear();
-  std::vector<int> row_count(nc, 0), row_k(nc, -1);
-  for (int k = 0; k < Ahat.outerIndexPtr()[Ahat.outerSize()]; ++k) {
-    const int r = Ahat.innerIndexPtr()[k];
-    row_count[r]++;
-    row_k[r] = k;
-  }
+  std::vector<int> bnd_col;
   kidx_.assign(nc, -1);
   int kept = 0;
   for (int r = 0; r < nc; ++r) {
@@ -81,23 +86,12 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     if (options_.eliminate_bounds && orthant && row_count[r] == 1) {
       bnd_row_.push_back(r - p_);
       bnd_k_.push_back(row_k[r]);
+      bnd_col.push_back(row_col[r]);
     } else {
       kidx_[r] = n_ + kept++;
     }
   }
   nb_ = static_cast<int>(bnd_row_.size());
-  // Column of each bound's nonzero.
-  std::vector<int> bnd_col(nb_, -1);
-  {
-    std::vector<int> k_to_b(Ahat.nonZeros() > 0 ? Ahat.nonZeros() : 0, -1);
-    for (int b = 0; b < nb_; ++b) k_to_b[bnd_k_[b]] = b;
-    for (int j = 0; j < Ahat.outerSize(); ++j) {
-      for (int k = Ahat.outerIndexPtr()[j]; k < Ahat.outerIndexPtr()[j + 1];
-           ++k) {
-        if (k_to_b[k] >= 0) bnd_col[k_to_b[k]] = j;
-      }
-    }
-  }
 
   const int nsoc = cones.num_soc();
   soc_expanded_.assign(nsoc, -1);
