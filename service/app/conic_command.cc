@@ -76,6 +76,8 @@ std::string ApplySettings(const std::string& text, conic::Settings* s) {
         s->min_step = value.get<double>();
       else if (key == "soc_expansion_min_dim")
         s->soc_expansion_min_dim = value.get<int>();
+      else if (key == "eliminate_bounds")
+        s->eliminate_bounds = value.get<bool>();
       else
         return "--settings: unknown field \"" + key + "\"";
     } catch (const json::exception&) {
@@ -137,6 +139,7 @@ int RunConic(const std::string& file, const std::string& settings_json) {
   out["kkt_dim"] = in.kkt_dim;
   out["kkt_nnz"] = in.kkt_nnz;
   out["factor_nnz"] = in.factor_nnz;
+  out["kkt_eliminated_rows"] = in.kkt_eliminated_rows;
   out["kkt_backend"] = in.kkt_backend;
   std::cout << out.dump() << "\n";
   if (in.status == conic::Status::kInvalidInput) return 2;

@@ -18,3 +18,7 @@ vertiplan_add_gtest(NAME service_http_api_test SOURCES http_api_test.cc
 vertiplan_add_gtest(NAME service_plans_process_test
   SOURCES plans_process_test.cc LIBS vertiplan_service TIMEOUT 300)
 add_dependencies(service_plans_process_test vertiplan)
+vertiplan_add_gtest(NAME service_conic_command_process_test
+  SOURCES conic_command_process_test.cc LIBS nlohmann_json::nlohmann_json
+  TIMEOUT 60)
+add_dependencies(service_conic_command_process_test vertiplan)
