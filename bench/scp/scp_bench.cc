@@ -22,6 +22,18 @@ using vertiplan::missions::CruiseDescentSolveOptions;
 using vertiplan::missions::CruiseDescentSpec;
 using vertiplan::missions::SolveCruiseDescent;
 
+// The engine's options for a built mission: its trust region and the
+// stopping tolerances (65), all else default.
+vertiplan::scp::Options EngineOptions(
+    const vertiplan::missions::CruiseDescentSetup& setup) {
+  vertiplan::scp::Options o;
+  o.trust_region_state = setup.trust_region_state;
+  o.trust_region_duration = setup.trust_region_duration;
+  o.tolerance_state = setup.tolerance_state;
+  o.tolerance_duration = setup.tolerance_duration;
+  return o;
+}
+
 void Run(benchmark::State& state, int scenario, Convexification conv,
          vertiplan::scp::Mode mode) {
   CruiseDescentSpec spec = scenario == 1 ? CruiseDescentSpec::Scenario1()
@@ -88,11 +100,7 @@ void RunWithOptions(benchmark::State& state, bool previous) {
   const auto setup =
       vertiplan::missions::BuildCruiseDescent(CruiseDescentSpec::Scenario1());
   vertiplan::transcription::FirstOrderHoldOptions fo;
-  vertiplan::scp::Options o;
-  o.trust_region_state = setup.trust_region_state;
-  o.trust_region_duration = setup.trust_region_duration;
-  o.tolerance_state = setup.tolerance_state;
-  o.tolerance_duration = setup.tolerance_duration;
+  vertiplan::scp::Options o = EngineOptions(setup);
   o.virtual_control_on_demand = false;
   o.path_slack_on_demand = false;
   o.rejection_exponent = 0.0;
@@ -158,11 +166,7 @@ struct ConvergedScenario1 {
         vertiplan::missions::BuildCruiseDescent(CruiseDescentSpec::Scenario1());
     tr = std::make_unique<vertiplan::transcription::FirstOrderHold>(
         setup.problem, setup.mesh);
-    vertiplan::scp::Options o;
-    o.trust_region_state = setup.trust_region_state;
-    o.trust_region_duration = setup.trust_region_duration;
-    o.tolerance_state = setup.tolerance_state;
-    o.tolerance_duration = setup.tolerance_duration;
+    const vertiplan::scp::Options o = EngineOptions(setup);
     z = vertiplan::scp::Solve(*tr, tr->FromTrajectory(setup.guess), o).z;
   }
 };
@@ -195,11 +199,7 @@ struct FirstSubproblem {
     setup = vertiplan::missions::BuildCruiseDescent(spec);
     tr = std::make_unique<vertiplan::transcription::FirstOrderHold>(
         setup.problem, setup.mesh);
-    vertiplan::scp::Options o;
-    o.trust_region_state = setup.trust_region_state;
-    o.trust_region_duration = setup.trust_region_duration;
-    o.tolerance_state = setup.tolerance_state;
-    o.tolerance_duration = setup.tolerance_duration;
+    const vertiplan::scp::Options o = EngineOptions(setup);
     const Eigen::VectorXd z = tr->FromTrajectory(setup.guess);
     tr->Linearize(z);
     sub = std::make_unique<vertiplan::scp::Subproblem>(*tr, o);
