@@ -277,6 +277,25 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     r.dzb.assign(nb_, 0.0);
   }
 
+  // Row-wise view of the strict upper triangle for the residual.
+  tptr_.assign(dim_ + 1, 0);
+  for (int j = 0; j < dim_; ++j) {
+    for (int k = colptr_[j]; k < colptr_[j + 1] - 1; ++k) ++tptr_[rows_[k] + 1];
+  }
+  for (int i = 0; i < dim_; ++i) tptr_[i + 1] += tptr_[i];
+  tcol_.assign(tptr_[dim_], 0);
+  tslot_.assign(tptr_[dim_], 0);
+  {
+    std::vector<int> next(tptr_.begin(), tptr_.end() - 1);
+    for (int j = 0; j < dim_; ++j) {
+      for (int k = colptr_[j]; k < colptr_[j + 1] - 1; ++k) {
+        const int t = next[rows_[k]]++;
+        tcol_[t] = j;
+        tslot_[t] = k;
+      }
+    }
+  }
+
   if (use_eigen_) {
     eigen_matrix_ = SparseMatrix(dim_, dim_);
     eigen_matrix_.resizeNonZeros(nnz);
@@ -447,6 +466,75 @@ void KktSystem::MulUnshifted2(const double* x1, double* y1, const double* x2,
   }
 }
 
+double KktSystem::RowResidual(const double* b, const double* x,
+                              double* r) const {
+  // Row i of K x summed in the order MulUnshifted uses (shift, then column
+  // i, then the later columns), so the result is the same to the bit.
+  const int* cp = colptr_.data();
+  const int* ri = rows_.data();
+  const int* tp = tptr_.data();
+  const int* tc = tcol_.data();
+  const int* ts = tslot_.data();
+  const double* v = values_.data();
+  double m0 = 0.0, m1 = 0.0;
+  for (int i = 0; i < dim_; ++i) {
+    const double xi = x[i];
+    const int last = cp[i + 1] - 1;
+    double acc = v[last] * xi;
+    for (int k = cp[i]; k < last; ++k) acc += v[k] * x[ri[k]];
+    double y = -shift_[i] * xi;
+    y += acc;
+    for (int t = tp[i]; t < tp[i + 1]; ++t) y += v[ts[t]] * x[tc[t]];
+    const double e = b[i] - y;
+    r[i] = e;
+    if (i & 1) {
+      m1 = std::max(m1, std::abs(e));
+    } else {
+      m0 = std::max(m0, std::abs(e));
+    }
+  }
+  return std::max(m0, m1);
+}
+
+void KktSystem::RowResidual2(const double* b1, const double* x1, double* r1,
+                             double* e1, const double* b2, const double* x2,
+                             double* r2, double* e2) const {
+  const int* cp = colptr_.data();
+  const int* ri = rows_.data();
+  const int* tp = tptr_.data();
+  const int* tc = tcol_.data();
+  const int* ts = tslot_.data();
+  const double* v = values_.data();
+  double m1 = 0.0, m2 = 0.0;
+  for (int i = 0; i < dim_; ++i) {
+    const double a1 = x1[i], a2 = x2[i];
+    const int last = cp[i + 1] - 1;
+    double acc1 = v[last] * a1, acc2 = v[last] * a2;
+    for (int k = cp[i]; k < last; ++k) {
+      const double vk = v[k];
+      const int c = ri[k];
+      acc1 += vk * x1[c];
+      acc2 += vk * x2[c];
+    }
+    double y1 = -shift_[i] * a1, y2 = -shift_[i] * a2;
+    y1 += acc1;
+    y2 += acc2;
+    for (int t = tp[i]; t < tp[i + 1]; ++t) {
+      const double vt = v[ts[t]];
+      const int c = tc[t];
+      y1 += vt * x1[c];
+      y2 += vt * x2[c];
+    }
+    const double d1 = b1[i] - y1, d2 = b2[i] - y2;
+    r1[i] = d1;
+    r2[i] = d2;
+    m1 = std::max(m1, std::abs(d1));
+    m2 = std::max(m2, std::abs(d2));
+  }
+  *e1 = m1;
+  *e2 = m2;
+}
+
 void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
   const int nc = p_ + m_;
   double* b = r->b.data();
@@ -519,23 +607,39 @@ void KktSystem::SolveRefine(int count) {
         std::min(acceptable_, 1e-6 * std::max(1.0, r.rhs_norm)));
     r.steps = 0;
   }
+  // Without bound rows the residual is one row-wise pass (RowResidual);
+  // with them, the matrix product and the bound rows' terms (Residual).
+  const bool rowwise = nb_ == 0;
   if (fused) {
     ldl_.Solve2(rhs_[0].x.data(), rhs_[1].x.data());
-    for (int c = 0; c < count; ++c) {
-      RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
+    if (rowwise) {
+      RowResidual2(rhs_[0].b.data(), rhs_[0].x.data(), rhs_[0].r.data(),
+                   &rhs_[0].err, rhs_[1].b.data(), rhs_[1].x.data(),
+                   rhs_[1].r.data(), &rhs_[1].err);
+    } else {
+      for (int c = 0; c < count; ++c) {
+        RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
+      }
+      MulUnshifted2(rhs_[0].x.data(), rhs_[0].r.data(), rhs_[1].x.data(),
+                    rhs_[1].r.data());
     }
-    MulUnshifted2(rhs_[0].x.data(), rhs_[0].r.data(), rhs_[1].x.data(),
-                  rhs_[1].r.data());
   } else {
     for (int c = 0; c < count; ++c) {
-      SolveInPlace(rhs_[c].x.data());
-      RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
-      MulUnshifted(rhs_[c].x.data(), rhs_[c].r.data());
+      Rhs& r = rhs_[c];
+      SolveInPlace(r.x.data());
+      if (rowwise) {
+        r.err = RowResidual(r.b.data(), r.x.data(), r.r.data());
+      } else {
+        RecoverBounds(r.x.data(), r.bb.data(), r.zb.data());
+        MulUnshifted(r.x.data(), r.r.data());
+      }
     }
   }
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
-    r.err = Residual(r, r.x.data(), r.zb.data(), r.r.data(), r.rb.data());
+    if (!rowwise) {
+      r.err = Residual(r, r.x.data(), r.zb.data(), r.r.data(), r.rb.data());
+    }
     r.active = r.err > r.tol && options_.refinement_steps > 0;
   }
   // Refinement against the unregularised matrix: stop at the tolerance,
@@ -563,7 +667,17 @@ void KktSystem::SolveRefine(int count) {
       for (int k = 0; k < nb_; ++k) r.dzb[k] += r.zb[k];
     }
     // r is free once dx holds the candidate; reuse it for its residual.
-    if (na == 2) {
+    double err_rw[2] = {0.0, 0.0};
+    if (rowwise) {
+      if (na == 2) {
+        RowResidual2(act[0]->b.data(), act[0]->dx.data(), act[0]->r.data(),
+                     &err_rw[0], act[1]->b.data(), act[1]->dx.data(),
+                     act[1]->r.data(), &err_rw[1]);
+      } else {
+        err_rw[0] =
+            RowResidual(act[0]->b.data(), act[0]->dx.data(), act[0]->r.data());
+      }
+    } else if (na == 2) {
       MulUnshifted2(act[0]->dx.data(), act[0]->r.data(), act[1]->dx.data(),
                     act[1]->r.data());
     } else {
@@ -571,8 +685,9 @@ void KktSystem::SolveRefine(int count) {
     }
     for (int a = 0; a < na; ++a) {
       Rhs& r = *act[a];
-      const double err_new =
-          Residual(r, r.dx.data(), r.dzb.data(), r.r.data(), r.rb.data());
+      const double err_new = rowwise ? err_rw[a]
+                                     : Residual(r, r.dx.data(), r.dzb.data(),
+                                                r.r.data(), r.rb.data());
       ++r.steps;
       if (!(err_new < r.err)) {
         // Not better: keep x.

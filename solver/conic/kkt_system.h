@@ -106,6 +106,13 @@ class KktSystem {
   // y1 = K x1 and y2 = K x2 in one pass over the matrix.
   void MulUnshifted2(const double* x1, double* y1, const double* x2,
                      double* y2) const;
+  // r = b - K x (unregularised, permuted order, no bound rows) in one pass
+  // over the rows; returns ||r||_inf. Same bits as MulUnshifted followed by
+  // the subtraction.
+  double RowResidual(const double* b, const double* x, double* r) const;
+  void RowResidual2(const double* b1, const double* x1, double* r1, double* e1,
+                    const double* b2, const double* x2, double* r2,
+                    double* e2) const;
   // One right-hand side in permuted order with its refinement state.
   // Bound rows: bb their right-hand side, zb, rb, dzb their parts of x, r,
   // dx.
@@ -138,6 +145,9 @@ class KktSystem {
   std::vector<double> shift_;       // signed static regularisation per row
   std::vector<signed char> signs_;  // expected pivot signs (permuted)
   std::vector<int> newpos_;         // original index -> permuted index
+  // Strict upper triangle by rows: row i has columns tcol_[tptr_[i] ..
+  // tptr_[i+1]) ascending, their values at values_[tslot_[.]].
+  std::vector<int> tptr_, tcol_, tslot_;
   // Value maps into values_.
   std::vector<int> pmap_, amap_, diag_;
   std::vector<int> soc_block_start_;  // per SOC: first slot in block_slots_
