@@ -277,6 +277,10 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     r.dzb.assign(nb_, 0.0);
   }
 
+  zpos_.assign(p_ + m_, -1);
+  for (int i = 0; i < p_ + m_; ++i) {
+    if (kidx_[i] >= 0) zpos_[i] = newpos_[kidx_[i]];
+  }
   // Row-wise view of the strict upper triangle for the residual.
   tptr_.assign(dim_ + 1, 0);
   for (int j = 0; j < dim_; ++j) {
@@ -536,21 +540,43 @@ void KktSystem::RowResidual2(const double* b1, const double* x1, double* r1,
 }
 
 void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
+  // Permutes into b and into x (where the solve starts) in one pass, with
+  // the inf-norm of the factored rows.
   const int nc = p_ + m_;
   double* b = r->b.data();
-  for (int i = 0; i < n_; ++i) b[newpos_[i]] = rx[i];
-  for (int i = 0; i < nc; ++i) {
-    if (kidx_[i] >= 0) b[newpos_[kidx_[i]]] = rz[i];
+  double* x = r->x.data();
+  const int* np = newpos_.data();
+  const int* zp = zpos_.data();
+  double m0 = 0.0, m1 = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    const double v = rx[i];
+    b[np[i]] = v;
+    x[np[i]] = v;
+    m0 = std::max(m0, std::abs(v));
   }
-  for (int i = n_ + nc - nb_; i < dim_; ++i) b[newpos_[i]] = 0.0;
+  for (int i = 0; i < nc; ++i) {
+    const int q = zp[i];
+    if (q >= 0) {
+      const double v = rz[i];
+      b[q] = v;
+      x[q] = v;
+      m1 = std::max(m1, std::abs(v));
+    }
+  }
+  for (int i = n_ + nc - nb_; i < dim_; ++i) b[np[i]] = x[np[i]] = 0.0;
+  r->rhs_norm = std::max(m0, m1);
   for (int k = 0; k < nb_; ++k) r->bb[k] = rz[p_ + bnd_row_[k]];
 }
 
 void KktSystem::Store(const Rhs& r, double* x, double* z) const {
   const int nc = p_ + m_;
-  for (int i = 0; i < n_; ++i) x[i] = r.x[newpos_[i]];
+  const int* np = newpos_.data();
+  const int* zp = zpos_.data();
+  const double* v = r.x.data();
+  for (int i = 0; i < n_; ++i) x[i] = v[np[i]];
   for (int i = 0; i < nc; ++i) {
-    if (kidx_[i] >= 0) z[i] = r.x[newpos_[kidx_[i]]];
+    const int q = zp[i];
+    if (q >= 0) z[i] = v[q];
   }
   for (int k = 0; k < nb_; ++k) z[p_ + bnd_row_[k]] = r.zb[k];
 }
@@ -593,9 +619,7 @@ void KktSystem::SolveRefine(int count) {
   const bool fused = count == 2 && !use_eigen_;
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
-    r.x = r.b;
-    // The norm of the full right-hand side (bound rows included).
-    r.rhs_norm = InfNorm(r.b.data(), dim_);
+    // Load() set x = b and the norm of b; bound rows enter the norm here.
     if (nb_ > 0) {
       r.rhs_norm = std::max(r.rhs_norm, InfNorm(r.bb.data(), nb_));
       ReduceRhs(r.bb.data(), r.x.data());

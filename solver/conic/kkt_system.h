@@ -123,6 +123,7 @@ class KktSystem {
     int steps = 0;
     bool active = false;
   };
+  // Sets b and x (the start of the solve) and rhs_norm (factored rows).
   void Load(const double* rx, const double* rz, Rhs* r);
   void Store(const Rhs& r, double* x, double* z) const;
   // Solves and refines rhs_[0 .. count).
@@ -160,6 +161,8 @@ class KktSystem {
   // Constraint row (0 .. p+m) -> index in the unpermuted KKT order, or -1
   // for an eliminated bound row.
   std::vector<int> kidx_;
+  // Constraint row -> permuted index, or -1 (eliminated bound row).
+  std::vector<int> zpos_;
   // Eliminated bound rows: orthant row, Ahat value index, permuted position
   // of x_j, slot of the (j, j) entry; value g, H (unregularised) and
   // 1 / (H + eps) as of the last FillData / FillCones / Factor.
