@@ -7,6 +7,7 @@
 //                                      [--refinement-fraction F]
 //                                      [--kernels] [--bounds on|off|both]
 //                                      [--soc-expansion-min-dim K]
+//                                      [--static-reg EPS] [--refinement-steps K]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
 // the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
@@ -70,6 +71,10 @@ struct Options {
   // {false, true}.
   std::vector<bool> bounds = {false};
   int expansion_min_dim = 3;  // Settings::soc_expansion_min_dim
+  // Settings::static_regularization; negative: the default.
+  double static_reg = -1.0;
+  // Settings::refinement_steps; negative: the default.
+  int refinement_steps = -1;
 };
 
 void Run(const Case& c, const Options& o, bool eliminate_bounds) {
@@ -77,6 +82,8 @@ void Run(const Case& c, const Options& o, bool eliminate_bounds) {
   Settings settings;
   settings.eliminate_bounds = eliminate_bounds;
   settings.soc_expansion_min_dim = o.expansion_min_dim;
+  if (o.static_reg >= 0.0) settings.static_regularization = o.static_reg;
+  if (o.refinement_steps >= 0) settings.refinement_steps = o.refinement_steps;
   const std::string name = c.name + (eliminate_bounds ? " [elim]" : "");
   if (o.refinement_fraction >= 0.0) {
     settings.refinement_inexact_fraction = o.refinement_fraction;
@@ -169,6 +176,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "--bounds takes on, off or both\n");
         return 2;
       }
+    } else if (!std::strcmp(argv[i], "--refinement-steps") && i + 1 < argc) {
+      o.refinement_steps = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--static-reg") && i + 1 < argc) {
+      o.static_reg = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--soc-expansion-min-dim") &&
                i + 1 < argc) {
       o.expansion_min_dim = std::max(3, std::atoi(argv[++i]));
@@ -177,7 +188,7 @@ int main(int argc, char** argv) {
                    "usage: conic_bench [--reps N] [--ipopt-reps N] "
                    "[--no-ipopt] [--detail] [--filter SUBSTRING] "
                    "[--refinement-fraction F] [--kernels] "
-                   "[--bounds on|off|both] [--soc-expansion-min-dim K]\n");
+                   "[--bounds on|off|both] [--soc-expansion-min-dim K] [--static-reg EPS] [--refinement-steps K]\n");
       return 2;
     }
   }
