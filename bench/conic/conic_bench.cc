@@ -7,7 +7,8 @@
 //                                      [--refinement-fraction F]
 //                                      [--kernels] [--bounds on|off|both]
 //                                      [--soc-expansion-min-dim K]
-//                                      [--static-reg EPS] [--refinement-steps K]
+//                                      [--static-reg EPS] [--refinement-steps
+//                                      K]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
 // the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
@@ -188,7 +189,8 @@ int main(int argc, char** argv) {
                    "usage: conic_bench [--reps N] [--ipopt-reps N] "
                    "[--no-ipopt] [--detail] [--filter SUBSTRING] "
                    "[--refinement-fraction F] [--kernels] "
-                   "[--bounds on|off|both] [--soc-expansion-min-dim K] [--static-reg EPS] [--refinement-steps K]\n");
+                   "[--bounds on|off|both] [--soc-expansion-min-dim K] "
+                   "[--static-reg EPS] [--refinement-steps K]\n");
       return 2;
     }
   }

@@ -472,37 +472,17 @@ void KktSystem::MulUnshifted2(const double* x1, double* y1, const double* x2,
 
 double KktSystem::RowResidual(const double* b, const double* x,
                               double* r) const {
-  // Row i of K x summed in the order MulUnshifted uses (shift, then column
-  // i, then the later columns), so the result is the same to the bit.
-  const int* cp = colptr_.data();
-  const int* ri = rows_.data();
-  const int* tp = tptr_.data();
-  const int* tc = tcol_.data();
-  const int* ts = tslot_.data();
-  const double* v = values_.data();
-  double m0 = 0.0, m1 = 0.0;
-  for (int i = 0; i < dim_; ++i) {
-    const double xi = x[i];
-    const int last = cp[i + 1] - 1;
-    double acc = v[last] * xi;
-    for (int k = cp[i]; k < last; ++k) acc += v[k] * x[ri[k]];
-    double y = -shift_[i] * xi;
-    y += acc;
-    for (int t = tp[i]; t < tp[i + 1]; ++t) y += v[ts[t]] * x[tc[t]];
-    const double e = b[i] - y;
-    r[i] = e;
-    if (i & 1) {
-      m1 = std::max(m1, std::abs(e));
-    } else {
-      m0 = std::max(m0, std::abs(e));
-    }
-  }
-  return std::max(m0, m1);
+  // For one vector the column pass plus a subtraction measured faster than
+  // the row-wise pass (whose indexed upper-triangle reads the pair shares).
+  MulUnshifted(x, r);
+  return SubtractNorm(b, r, dim_);
 }
 
 void KktSystem::RowResidual2(const double* b1, const double* x1, double* r1,
                              double* e1, const double* b2, const double* x2,
                              double* r2, double* e2) const {
+  // Row i of K x summed in the order MulUnshifted uses (shift, then column
+  // i, then the later columns), so the result is the same to the bit.
   const int* cp = colptr_.data();
   const int* ri = rows_.data();
   const int* tp = tptr_.data();

@@ -106,9 +106,9 @@ class KktSystem {
   // y1 = K x1 and y2 = K x2 in one pass over the matrix.
   void MulUnshifted2(const double* x1, double* y1, const double* x2,
                      double* y2) const;
-  // r = b - K x (unregularised, permuted order, no bound rows) in one pass
-  // over the rows; returns ||r||_inf. Same bits as MulUnshifted followed by
-  // the subtraction.
+  // r = b - K x (unregularised, permuted order, no bound rows); returns
+  // ||r||_inf. RowResidual2 does two in one pass over the rows, with the
+  // same bits as MulUnshifted2 followed by the subtractions.
   double RowResidual(const double* b, const double* x, double* r) const;
   void RowResidual2(const double* b1, const double* x1, double* r1, double* e1,
                     const double* b2, const double* x2, double* r2,
