@@ -7,8 +7,8 @@
 //                                      [--refinement-fraction F]
 //                                      [--kernels] [--bounds on|off|both]
 //                                      [--soc-expansion-min-dim K]
-//                                      [--static-reg EPS] [--refinement-steps
-//                                      K]
+//                                      [--static-reg EPS]
+//                                      [--refinement-steps K]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
 // the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
