@@ -76,6 +76,7 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
   const int ppi = transcription::StencilFor(sol.scheme).points_per_interval;
   const int nx = m::kNumTiltwingStates, nu = m::kNumActuators;
   bool integrator_ok = true;
+  const VtolEnvelope env = VtolTable4Envelope();
   for (size_t p = 0; p < problem.phases.size(); ++p) {
     const ocp::Phase& ph = problem.phases[p];
     const VtolPhaseDefinition& def = mission.phases[p];
@@ -106,7 +107,9 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
       const std::string at = ph.name + "/";
       const auto sn = model.state_names();
       for (int j = 0; j < nx; ++j) {
-        const double lo = ph.state_lower[j], hi = ph.state_upper[j];
+        // Table 4 sharp, not the NLP's backed-off attitude bounds.
+        const double lo = j < 9 ? env.lower[j] : ph.state_lower[j];
+        const double hi = j < 9 ? env.upper[j] : ph.state_upper[j];
         const double v = std::max({lo - x[j], x[j] - hi, 0.0}) /
                          BoxScale(lo, hi, ph.state_scale[j]);
         take(v, at + sn[j], &c.max_violation, &c.worst_violation);

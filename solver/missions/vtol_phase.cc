@@ -22,11 +22,18 @@ Eigen::VectorXd VtolControlScale() {
   return s;
 }
 
+VtolEnvelope VtolTable4Envelope() {
+  const double rate = 30.0 * kDeg;
+  return VtolEnvelope{
+      {-10, -10, -6, -rate, -rate, -rate, -20 * kDeg, -10 * kDeg, -kInf},
+      {60, 10, 6, rate, rate, rate, 20 * kDeg, 10 * kDeg, kInf}};
+}
+
 ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
                          const VtolPhaseDefinition& def, double rate_penalty_w,
-                         double body_rate_penalty_w) {
+                         double body_rate_penalty_w, double envelope_backoff) {
   namespace m = models;
   ocp::Phase ph;
   ph.name = def.name;
@@ -38,15 +45,10 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
   ph.final = def.final;
   ph.state_lower = Eigen::VectorXd::Constant(nx, -kInf);
   ph.state_upper = Eigen::VectorXd::Constant(nx, kInf);
-  // Table 4.
-  const double rate = 30.0 * kDeg;
-  const double lo[9] = {-10,   -10,        -6,         -rate, -rate,
-                        -rate, -20 * kDeg, -10 * kDeg, -kInf};
-  const double hi[9] = {60,   10,        6,         rate, rate,
-                        rate, 20 * kDeg, 10 * kDeg, kInf};
+  const VtolEnvelope env = VtolTable4Envelope();
   for (int i = 0; i < 9; ++i) {
-    ph.state_lower[i] = lo[i];
-    ph.state_upper[i] = hi[i];
+    ph.state_lower[i] = env.lower[i] * (1.0 - envelope_backoff);
+    ph.state_upper[i] = env.upper[i] * (1.0 - envelope_backoff);
   }
   ph.state_lower[m::kZ] = def.z_min_m;
   ph.state_upper[m::kZ] = 0.0;  // ground

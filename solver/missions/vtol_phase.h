@@ -39,13 +39,26 @@ struct VtolPhaseDefinition {
 // rates, Z <= 0 (ground), and the TiltwingPathConstraint rows. Initial
 // condition free; the caller sets it.
 // rate_penalty_w: see TiltwingElectricPower (rates scaled by
-// VtolControlScale()).
+// VtolControlScale()). envelope_backoff: see VtolTable4Envelope.
 ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
                          const VtolPhaseDefinition& def,
                          double rate_penalty_w = 0.0,
-                         double body_rate_penalty_w = 0.0);
+                         double body_rate_penalty_w = 0.0,
+                         double envelope_backoff = 0.0);
+
+// Table 4: bounds on [u, v, w, p, q, r, phi, theta, psi] (states 0-8), as
+// the certificate checks them. MakeVtolPhase tightens each finite bound b by
+// envelope_backoff * |b|: the collocation points then stay that far inside,
+// so that the flown states between them keep the sharp bound (a refined
+// take-off overshot theta <= 10 deg by 0.04 deg and, once theta was backed
+// off, w <= 6 m/s by 0.012 m/s between points).
+struct VtolEnvelope {
+  double lower[9];
+  double upper[9];
+};
+VtolEnvelope VtolTable4Envelope();
 
 // Characteristic magnitudes per state (floors for the scales taken from a
 // guess) and per control.

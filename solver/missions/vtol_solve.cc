@@ -121,6 +121,9 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   if (!(body_rate_penalty_w >= 0)) {
     return "body_rate_penalty_w: must be >= 0";
   }
+  if (!(envelope_backoff >= 0 && envelope_backoff <= 0.1)) {
+    return "envelope_backoff: must be in [0, 0.1]";
+  }
   if (print_level < 0 || print_level > 12) {
     return "print_level: must be in [0, 12]";
   }
@@ -154,8 +157,9 @@ VtolResult SolveVtolMission(const VtolMission& mission,
     }
     auto model = std::make_shared<const m::TiltwingModel>(mission.vehicle);
     out.guess_energy_j = GuessEnergy(*model, guesses);
-    ocp::MultiPhaseProblem full = BuildVtolProblem(
-        mission, model, options.rate_penalty_w, options.body_rate_penalty_w);
+    ocp::MultiPhaseProblem full =
+        BuildVtolProblem(mission, model, options.rate_penalty_w,
+                         options.body_rate_penalty_w, options.envelope_backoff);
     ScaleFromGuess(guesses, &full);
     std::vector<int> intervals = options.intervals;
     if (intervals.empty()) intervals.assign(np, 12);
@@ -271,12 +275,18 @@ VtolResult SolveVtolMission(const VtolMission& mission,
     stage.constraints = r.refinement.final.num_constraints;
     out.stages.push_back(stage);
     out.history = r.refinement.final.history;
+    out.mesh_passes = r.refinement.passes;
+    out.mesh_converged = options.refine_passes > 0 && r.refinement.is_solved();
     out.trajectory = r.trajectory;
     out.status = FromNlp(r.refinement.final.status);
     out.message = "full: " + std::string(nlp::ToString(stage.status)) +
                   (r.refinement.final.message.empty()
                        ? ""
                        : " (" + r.refinement.final.message + ")");
+    if (options.refine_passes > 0 && !out.mesh_converged &&
+        nlp::IsSolved(stage.status)) {
+      out.message += "; " + r.refinement.message;
+    }
     const auto& sol = r.refinement.final.solution;
     if (!sol.phases.empty() && r.trajectory.num_phases() == np) {
       const Clock::time_point t_c = Clock::now();

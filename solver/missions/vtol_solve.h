@@ -8,6 +8,7 @@
 
 #include "solver/missions/vtol_certificate.h"
 #include "solver/missions/vtol_mission.h"
+#include "solver/nlp/mesh_refinement.h"
 #include "solver/nlp/result.h"
 #include "solver/nlp/status.h"
 #include "solver/ocp/trajectory.h"
@@ -37,6 +38,10 @@ struct VtolSolveOptions {
   // The reported energies are P_el alone.
   double rate_penalty_w = 2000.0;
   double body_rate_penalty_w = 1000.0;  // W per (body rate / 0.2 rad/s)^2
+  // The NLP keeps the Table 4 states (body velocity, rates, attitude) this
+  // fraction of each bound inside it at the collocation points; the
+  // certificate checks the sharp bounds on its dense grid.
+  double envelope_backoff = 0.01;
   // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
   // measured not to converge on these problems.
   bool phase_exact_hessian = true;
@@ -97,6 +102,10 @@ struct VtolResult {
   VtolCertificate certificate;
   std::vector<VtolStage> stages;
   std::vector<nlp::IterationRecord> history;  // of the full solve
+  // Mesh passes of the full solve (one entry on a fixed mesh) and whether
+  // the refinement met mesh_tolerance (false on a fixed mesh).
+  std::vector<nlp::MeshPass> mesh_passes;
+  bool mesh_converged = false;
   VtolTimes times;
   double energy_j = 0.0;
   double guess_energy_j = 0.0;  // of the guess trajectories, P_el integrated

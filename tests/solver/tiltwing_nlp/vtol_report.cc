@@ -4,7 +4,8 @@
 // Environment: NINT = intervals per phase (comma list), PRINT = Ipopt print
 // level, EXACT = exact Hessian ("pf": phases, full; default both), AD2 = the
 // exact Hessian by nested AD (default: differences of Ad1 gradients), NODC = no
-// divide and conquer.
+// divide and conquer, ENVBO = envelope back-off
+// (fraction of each Table 4 bound).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   if (const char* s = std::getenv("MESHTOL")) o.mesh_tolerance = std::atof(s);
   if (const char* s = std::getenv("BODYW"))
     o.body_rate_penalty_w = std::atof(s);
+  if (const char* s = std::getenv("ENVBO")) o.envelope_backoff = std::atof(s);
   if (const char* s = std::getenv("PHASEIT"))
     o.phase_max_iterations = std::atoi(s);
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
@@ -73,6 +75,13 @@ int main(int argc, char** argv) {
         p.name.c_str(), p.t0_s, p.tf_s, p.duration_s(), p.energy_kwh(),
         p.energy_j / 1e6, p.energy_flown_j / 1e6, p.average_power_w / 1e3,
         p.peak_power_w / 1e3, p.max_wing_alpha_rad * 57.2958, p.stall_seconds);
+  }
+  for (const auto& mp : r.mesh_passes) {
+    std::printf("  mesh pass %d: %s it %d, max error %.3g, intervals", mp.pass,
+                nlp::ToString(mp.status).c_str(), mp.nlp_iterations,
+                mp.max_error);
+    for (int n : mp.intervals) std::printf(" %d", n);
+    std::printf(", %.1f s\n", mp.solve_seconds);
   }
   if (r.trajectory.num_phases() > 0) {
     std::printf("intervals:");
