@@ -170,6 +170,40 @@ TEST(VtolMissions, TakeoffAndLandingProblemsAreConsistent) {
   EXPECT_NE(bad.Validate().find("phases[0].duration"), std::string::npos);
 }
 
+TEST(VtolMissions, EnvelopeBackOffTightensTheNlpBoundsOnly) {
+  auto model = std::make_shared<const m::TiltwingModel>();
+  const VtolMission la = LandingMission(VtolLandingSpec{});
+  const ocp::MultiPhaseProblem sharp = BuildVtolProblem(la, model);
+  const ocp::MultiPhaseProblem tight =
+      BuildVtolProblem(la, model, 0.0, 0.0, 0.01);
+  const VtolEnvelope env = VtolTable4Envelope();
+  const double deg = M_PI / 180.0;
+  EXPECT_NEAR(env.upper[m::kTheta], 10.0 * deg, 1e-15);
+  EXPECT_NEAR(env.lower[m::kPhi], -20.0 * deg, 1e-15);
+  for (const auto* pr : {&sharp, &tight}) {
+    EXPECT_EQ(pr->Validate(), "");
+  }
+  for (int p = 0; p < 2; ++p) {
+    for (int i = 0; i < 9; ++i) {
+      EXPECT_EQ(sharp.phases[p].state_upper[i], env.upper[i]) << i;
+      EXPECT_EQ(tight.phases[p].state_upper[i], 0.99 * env.upper[i]) << i;
+      EXPECT_EQ(tight.phases[p].state_lower[i], 0.99 * env.lower[i]) << i;
+    }
+    // Beyond Table 4 nothing moves.
+    EXPECT_EQ(tight.phases[p].state_upper[m::kZ],
+              sharp.phases[p].state_upper[m::kZ]);
+  }
+  // The fixed start stays inside the tightened box.
+  for (int i = 0; i < 9; ++i) {
+    EXPECT_GE(la.initial_state[i], tight.phases[0].state_lower[i]) << i;
+    EXPECT_LE(la.initial_state[i], tight.phases[0].state_upper[i]) << i;
+  }
+  VtolSolveOptions o;
+  EXPECT_EQ(o.Validate(2), "");
+  o.envelope_backoff = 0.2;
+  EXPECT_NE(o.Validate(2).find("envelope_backoff"), std::string::npos);
+}
+
 TEST(VtolLandingGuess, TrimSequenceFromStartToRestAboveTheSurface) {
   const VtolLandingSpec spec;
   const VtolGuess g = LandingTrimGuess(spec, m::TiltwingParameters{}, 41);
