@@ -157,9 +157,11 @@ void VtolSolverFromJson(const json& solver, int num_phases,
 
 json VtolSolverDescription() {
   return "{intervals: [per phase, 2..200], phase_tolerance (1e-3), tolerance "
-         "(1e-5), max_iterations, divide_and_conquer (true), exact_hessian "
-         "(every stage; default: L-BFGS for the phases, exact for the full "
-         "solve)}";
+         "(1e-5), max_iterations, divide_and_conquer (take-off false: the full "
+         "problem "
+         "from the flights, refined 3 times at 2e-3 from 8/8/12/10 "
+         "intervals; landing true, 12 each, not refined), exact_hessian "
+         "(every stage, default true)}";
 }
 
 PlanResponse VtolResponse(const PlanRequest& request,

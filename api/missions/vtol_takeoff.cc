@@ -51,7 +51,14 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   VtolVolumeFromJson(mission, &s.volume, e);
   *guess = missions::VtolGuessKind::kFlown;
   VtolGuessFromJson(mission, guess, e);
+  // The configuration measured to give a certified plan (docs/tiltwing.md):
+  // the full problem straight from the flights on 8/8/12/10 intervals, three
+  // mesh-refinement passes at 2e-3. The request's solver fields override.
   *options = missions::VtolSolveOptions{};
+  options->divide_and_conquer = false;
+  options->intervals = {8, 8, 12, 10};
+  options->refine_passes = 3;
+  options->mesh_tolerance = 2e-3;
   VtolSolverFromJson(solver, 4, options, e);
   if (e->size() == before)
     VtolSpecError(s.Validate(), "waypoint_n", "waypoint_m", e);

@@ -90,8 +90,8 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
     st.tf_s = ps.t0 + ps.duration;
     Eigen::VectorXd g(rows ? rows->size() : 0), glo, ghi;
     if (rows) {
-      glo = rows->lower();
-      ghi = rows->upper();
+      glo = rows->certified_lower();
+      ghi = rows->certified_upper();
     }
     auto take = [](double v, const std::string& what, double* worst,
                    std::string* name) {

@@ -87,7 +87,7 @@ double VtolLateralFloorValue(const VtolProcedureVolume& v, double y) {
 TiltwingPathConstraint::TiltwingPathConstraint(
     std::shared_ptr<const models::TiltwingModel> model,
     const models::TiltwingLimits& limits, const VtolProcedureVolume& volume,
-    const VtolPhaseRows& rows)
+    const VtolPhaseRows& rows, double load_factor_backoff)
     : model_(std::move(model)), limits_(limits), volume_(volume), rows_(rows) {
   std::vector<double> lo, hi;
   auto add = [&](double l, double h) {
@@ -116,6 +116,10 @@ TiltwingPathConstraint::TiltwingPathConstraint(
   size_ = static_cast<int>(lo.size());
   lower_ = Eigen::Map<Eigen::VectorXd>(lo.data(), size_);
   upper_ = Eigen::Map<Eigen::VectorXd>(hi.data(), size_);
+  certified_lower_ = lower_;
+  certified_upper_ = upper_;
+  lower_.head(3).array() += load_factor_backoff;
+  upper_.head(3).array() -= load_factor_backoff;
 }
 
 std::string TiltwingPathConstraint::RowName(int i) const {

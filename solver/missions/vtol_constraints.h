@@ -60,7 +60,8 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
   TiltwingPathConstraint(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
-                         const VtolPhaseRows& rows);
+                         const VtolPhaseRows& rows,
+                         double load_factor_backoff = 0.0);
   std::string_view name() const override { return "tiltwing_path"; }
   int size() const override { return size_; }
   Eigen::VectorXd lower() const override { return lower_; }
@@ -77,6 +78,12 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
   // The rows without the volume back-off (what the certificate checks).
   void EvaluateCertified(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                          ocp::VectorRef g) const;
+  // Bounds the certificate checks: lower()/upper() without the load-factor
+  // back-off (the NLP keeps n_x, n_y, n_z load_factor_backoff inside Table
+  // 4 at the collocation points; a refined landing overshot n_z by 0.012
+  // between them).
+  const Eigen::VectorXd& certified_lower() const { return certified_lower_; }
+  const Eigen::VectorXd& certified_upper() const { return certified_upper_; }
 
  private:
   template <class S, class X, class U, class G>
@@ -89,6 +96,7 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
   VtolPhaseRows rows_;
   int size_ = 0;
   Eigen::VectorXd lower_, upper_;
+  Eigen::VectorXd certified_lower_, certified_upper_;
 };
 
 // Running cost: the electric power P_el (W), so the phase cost is the

@@ -33,7 +33,8 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
                          const VtolPhaseDefinition& def, double rate_penalty_w,
-                         double body_rate_penalty_w, double envelope_backoff) {
+                         double body_rate_penalty_w, double envelope_backoff,
+                         double load_factor_backoff) {
   namespace m = models;
   ocp::Phase ph;
   ph.name = def.name;
@@ -77,7 +78,7 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
     ph.control_upper[a] = limits.flap_rate_max;
   }
   ph.nonconvex_constraints.push_back(std::make_shared<TiltwingPathConstraint>(
-      model, limits, volume, def.rows));
+      model, limits, volume, def.rows, load_factor_backoff));
   ph.running_cost = std::make_shared<TiltwingElectricPower>(
       model, rate_penalty_w, VtolControlScale(), body_rate_penalty_w);
   ph.state_scale = VtolStateScaleFloor();

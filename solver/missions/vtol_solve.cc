@@ -124,6 +124,9 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   if (!(envelope_backoff >= 0 && envelope_backoff <= 0.1)) {
     return "envelope_backoff: must be in [0, 0.1]";
   }
+  if (!(load_factor_backoff >= 0 && load_factor_backoff <= 0.1)) {
+    return "load_factor_backoff: must be in [0, 0.1]";
+  }
   if (print_level < 0 || print_level > 12) {
     return "print_level: must be in [0, 12]";
   }
@@ -157,9 +160,9 @@ VtolResult SolveVtolMission(const VtolMission& mission,
     }
     auto model = std::make_shared<const m::TiltwingModel>(mission.vehicle);
     out.guess_energy_j = GuessEnergy(*model, guesses);
-    ocp::MultiPhaseProblem full =
-        BuildVtolProblem(mission, model, options.rate_penalty_w,
-                         options.body_rate_penalty_w, options.envelope_backoff);
+    ocp::MultiPhaseProblem full = BuildVtolProblem(
+        mission, model, options.rate_penalty_w, options.body_rate_penalty_w,
+        options.envelope_backoff, options.load_factor_backoff);
     ScaleFromGuess(guesses, &full);
     std::vector<int> intervals = options.intervals;
     if (intervals.empty()) intervals.assign(np, 12);

@@ -42,6 +42,8 @@ struct VtolSolveOptions {
   // fraction of each bound inside it at the collocation points; the
   // certificate checks the sharp bounds on its dense grid.
   double envelope_backoff = 0.01;
+  // Likewise the load factors n_x, n_y, n_z (in g) at the collocation points.
+  double load_factor_backoff = 0.025;
   // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
   // measured not to converge on these problems.
   bool phase_exact_hessian = true;
