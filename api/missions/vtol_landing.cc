@@ -44,7 +44,18 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   VtolVolumeFromJson(mission, &s.volume, e);
   *guess = missions::VtolGuessKind::kFlown;
   VtolGuessFromJson(mission, guess, e);
+  // The configuration measured to give a certified plan (docs/tiltwing.md):
+  // the full problem straight from the flights on 8 + 8 intervals, six
+  // mesh-refinement passes at 2e-3, rate penalties of 8 kW, load factors
+  // backed off 0.025 g. The request's solver fields override.
   *options = missions::VtolSolveOptions{};
+  options->divide_and_conquer = false;
+  options->intervals = {8, 8};
+  options->refine_passes = 6;
+  options->mesh_tolerance = 2e-3;
+  options->rate_penalty_w = 8000.0;
+  options->body_rate_penalty_w = 8000.0;
+  options->load_factor_backoff = 0.025;
   VtolSolverFromJson(solver, 2, options, e);
   if (e->size() == before) VtolSpecError(s.Validate(), "start_n", "start_m", e);
   *spec = s;

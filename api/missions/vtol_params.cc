@@ -160,7 +160,8 @@ json VtolSolverDescription() {
          "(1e-5), max_iterations, divide_and_conquer (take-off false: the full "
          "problem "
          "from the flights, refined 3 times at 2e-3 from 8/8/12/10 "
-         "intervals; landing true, 12 each, not refined), exact_hessian "
+         "intervals; landing false: the same, refined 6 times from 8 + 8 "
+         "intervals), exact_hessian "
          "(every stage, default true)}";
 }
 
