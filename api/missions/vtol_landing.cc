@@ -55,7 +55,7 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   options->mesh_tolerance = 2e-3;
   options->rate_penalty_w = 8000.0;
   options->body_rate_penalty_w = 8000.0;
-  options->load_factor_backoff = 0.025;
+  options->row_backoff.load_factor_g = 0.025;
   VtolSolverFromJson(solver, 2, options, e);
   if (e->size() == before) VtolSpecError(s.Validate(), "start_n", "start_m", e);
   *spec = s;

@@ -53,12 +53,17 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   VtolGuessFromJson(mission, guess, e);
   // The configuration measured to give a certified plan (docs/tiltwing.md):
   // the full problem straight from the flights on 8/8/12/10 intervals, three
-  // mesh-refinement passes at 2e-3. The request's solver fields override.
+  // mesh-refinement passes at 2e-3, 8 kW rate penalties, rows backed off
+  // (0.025 g, 0.05 m/s of climb, 2 m of volume). The request's solver fields
+  // override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8, 12, 10};
   options->refine_passes = 3;
   options->mesh_tolerance = 2e-3;
+  options->rate_penalty_w = 8000.0;
+  options->body_rate_penalty_w = 8000.0;
+  options->row_backoff = missions::VtolRowBackoff{0.025, 0.05, 2.0};
   VtolSolverFromJson(solver, 4, options, e);
   if (e->size() == before)
     VtolSpecError(s.Validate(), "waypoint_n", "waypoint_m", e);

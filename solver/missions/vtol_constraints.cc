@@ -87,7 +87,7 @@ double VtolLateralFloorValue(const VtolProcedureVolume& v, double y) {
 TiltwingPathConstraint::TiltwingPathConstraint(
     std::shared_ptr<const models::TiltwingModel> model,
     const models::TiltwingLimits& limits, const VtolProcedureVolume& volume,
-    const VtolPhaseRows& rows, double load_factor_backoff)
+    const VtolPhaseRows& rows, const VtolRowBackoff& backoff)
     : model_(std::move(model)), limits_(limits), volume_(volume), rows_(rows) {
   std::vector<double> lo, hi;
   auto add = [&](double l, double h) {
@@ -118,8 +118,14 @@ TiltwingPathConstraint::TiltwingPathConstraint(
   upper_ = Eigen::Map<Eigen::VectorXd>(hi.data(), size_);
   certified_lower_ = lower_;
   certified_upper_ = upper_;
-  lower_.head(3).array() += load_factor_backoff;
-  upper_.head(3).array() -= load_factor_backoff;
+  lower_.head(3).array() += backoff.load_factor_g;
+  upper_.head(3).array() -= backoff.load_factor_g;
+  shape_.backoff_m = backoff.volume_m;
+  if (std::isfinite(rows_.climb_gradient_min)) {
+    int r = kCommonRows;
+    if (vmin || vmax) ++r;
+    lower_[r] += backoff.climb_gradient_mps / 10.0;
+  }
 }
 
 std::string TiltwingPathConstraint::RowName(int i) const {

@@ -52,6 +52,15 @@ S VtolLateralFloor(const VtolProcedureVolume& v, const VtolVolumeShape& sh,
 double VtolSurfaceFloorValue(const VtolProcedureVolume& v, double x);
 double VtolLateralFloorValue(const VtolProcedureVolume& v, double y);
 
+// How far the NLP keeps rows inside their bounds at the collocation points,
+// so that the flown path between the points keeps the sharp bounds the
+// certificate checks.
+struct VtolRowBackoff {
+  double load_factor_g = 0.0;       // n_x, n_y, n_z rows
+  double climb_gradient_mps = 0.0;  // climb-gradient row, as climb rate
+  double volume_m = 1.0;            // VtolVolumeShape::backoff_m
+};
+
 // All path rows of one tilt-wing phase, normalised to O(1):
 // [n_x, n_y, n_z, T_i/100 (8), Q_m,i/Q_max (8), P_i/P_max (8),
 //  sum P_i/P_tot,max, optional rows of VtolPhaseRows].
@@ -61,7 +70,7 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
                          const VtolPhaseRows& rows,
-                         double load_factor_backoff = 0.0);
+                         const VtolRowBackoff& backoff = {});
   std::string_view name() const override { return "tiltwing_path"; }
   int size() const override { return size_; }
   Eigen::VectorXd lower() const override { return lower_; }
@@ -78,10 +87,9 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
   // The rows without the volume back-off (what the certificate checks).
   void EvaluateCertified(ocp::ConstVectorRef x, ocp::ConstVectorRef u,
                          ocp::VectorRef g) const;
-  // Bounds the certificate checks: lower()/upper() without the load-factor
-  // back-off (the NLP keeps n_x, n_y, n_z load_factor_backoff inside Table
-  // 4 at the collocation points; a refined landing overshot n_z by 0.012
-  // between them).
+  // Bounds the certificate checks: lower()/upper() without the back-off
+  // (VtolRowBackoff; a refined landing overshot n_z by 0.012 between the
+  // collocation points without it).
   const Eigen::VectorXd& certified_lower() const { return certified_lower_; }
   const Eigen::VectorXd& certified_upper() const { return certified_upper_; }
 

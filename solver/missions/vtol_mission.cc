@@ -36,14 +36,14 @@ ocp::MultiPhaseProblem BuildVtolProblem(
     const VtolMission& mission,
     std::shared_ptr<const models::TiltwingModel> model, double rate_penalty_w,
     double body_rate_penalty_w, double envelope_backoff,
-    double load_factor_backoff) {
+    const VtolRowBackoff& row_backoff) {
   ocp::MultiPhaseProblem prob;
   prob.name = mission.name;
   const int nx = models::kNumTiltwingStates;
   for (const auto& d : mission.phases) {
     prob.phases.push_back(MakeVtolPhase(model, mission.limits, mission.volume,
                                         d, rate_penalty_w, body_rate_penalty_w,
-                                        envelope_backoff, load_factor_backoff));
+                                        envelope_backoff, row_backoff));
   }
   ocp::BoundaryCondition& init = prob.phases.front().initial;
   for (int i = 0; i < models::kActuator0; ++i) {

@@ -32,13 +32,13 @@ struct VtolMission {
 // actuator rates and body_rate_penalty_w times the body rates', see
 // TiltwingElectricPower); Table 4 bounds tightened by the fraction
 // envelope_backoff (VtolTable4Envelope), the load-factor rows by
-// load_factor_backoff (TiltwingPathConstraint). `model` must outlive the
+// row_backoff (TiltwingPathConstraint). `model` must outlive the
 // problem.
 ocp::MultiPhaseProblem BuildVtolProblem(
     const VtolMission& mission,
     std::shared_ptr<const models::TiltwingModel> model,
     double rate_penalty_w = 0.0, double body_rate_penalty_w = 0.0,
-    double envelope_backoff = 0.0, double load_factor_backoff = 0.0);
+    double envelope_backoff = 0.0, const VtolRowBackoff& row_backoff = {});
 
 // Piecewise-linear straight line per phase between the given end states
 // (phase p from ends[p] to ends[p + 1]), controls zero: the baseline guess.

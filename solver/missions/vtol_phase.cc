@@ -34,7 +34,7 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const VtolProcedureVolume& volume,
                          const VtolPhaseDefinition& def, double rate_penalty_w,
                          double body_rate_penalty_w, double envelope_backoff,
-                         double load_factor_backoff) {
+                         const VtolRowBackoff& row_backoff) {
   namespace m = models;
   ocp::Phase ph;
   ph.name = def.name;
@@ -78,7 +78,7 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
     ph.control_upper[a] = limits.flap_rate_max;
   }
   ph.nonconvex_constraints.push_back(std::make_shared<TiltwingPathConstraint>(
-      model, limits, volume, def.rows, load_factor_backoff));
+      model, limits, volume, def.rows, row_backoff));
   ph.running_cost = std::make_shared<TiltwingElectricPower>(
       model, rate_penalty_w, VtolControlScale(), body_rate_penalty_w);
   ph.state_scale = VtolStateScaleFloor();

@@ -40,7 +40,7 @@ struct VtolPhaseDefinition {
 // condition free; the caller sets it.
 // rate_penalty_w: see TiltwingElectricPower (rates scaled by
 // VtolControlScale()). envelope_backoff: see VtolTable4Envelope;
-// load_factor_backoff: see TiltwingPathConstraint::certified_lower.
+// row_backoff: see TiltwingPathConstraint::certified_lower.
 ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
@@ -48,7 +48,7 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          double rate_penalty_w = 0.0,
                          double body_rate_penalty_w = 0.0,
                          double envelope_backoff = 0.0,
-                         double load_factor_backoff = 0.0);
+                         const VtolRowBackoff& row_backoff = {});
 
 // Table 4: bounds on [u, v, w, p, q, r, phi, theta, psi] (states 0-8), as
 // the certificate checks them. MakeVtolPhase tightens each finite bound b by

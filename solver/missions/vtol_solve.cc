@@ -124,8 +124,15 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   if (!(envelope_backoff >= 0 && envelope_backoff <= 0.1)) {
     return "envelope_backoff: must be in [0, 0.1]";
   }
-  if (!(load_factor_backoff >= 0 && load_factor_backoff <= 0.1)) {
-    return "load_factor_backoff: must be in [0, 0.1]";
+  if (!(row_backoff.load_factor_g >= 0 && row_backoff.load_factor_g <= 0.1)) {
+    return "row_backoff.load_factor_g: must be in [0, 0.1]";
+  }
+  if (!(row_backoff.climb_gradient_mps >= 0 &&
+        row_backoff.climb_gradient_mps <= 1.0)) {
+    return "row_backoff.climb_gradient_mps: must be in [0, 1]";
+  }
+  if (!(row_backoff.volume_m >= 0 && row_backoff.volume_m <= 5.0)) {
+    return "row_backoff.volume_m: must be in [0, 5]";
   }
   if (print_level < 0 || print_level > 12) {
     return "print_level: must be in [0, 12]";
@@ -162,7 +169,7 @@ VtolResult SolveVtolMission(const VtolMission& mission,
     out.guess_energy_j = GuessEnergy(*model, guesses);
     ocp::MultiPhaseProblem full = BuildVtolProblem(
         mission, model, options.rate_penalty_w, options.body_rate_penalty_w,
-        options.envelope_backoff, options.load_factor_backoff);
+        options.envelope_backoff, options.row_backoff);
     ScaleFromGuess(guesses, &full);
     std::vector<int> intervals = options.intervals;
     if (intervals.empty()) intervals.assign(np, 12);

@@ -42,11 +42,10 @@ struct VtolSolveOptions {
   // fraction of each bound inside it at the collocation points; the
   // certificate checks the sharp bounds on its dense grid.
   double envelope_backoff = 0.01;
-  // Likewise the load factors n_x, n_y, n_z (in g) at the collocation points.
-  // The certified landing used 0.025 (with rate_penalty_w and
-  // body_rate_penalty_w at 8000 W, docs/tiltwing.md), the certified take-off
-  // 0 (these defaults).
-  double load_factor_backoff = 0.0;
+  // Likewise path rows (VtolRowBackoff). The certified landing used 0.025 g
+  // on the load factors (with rate_penalty_w and body_rate_penalty_w at
+  // 8000 W, docs/tiltwing.md), the certified take-off these defaults.
+  VtolRowBackoff row_backoff;
   // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
   // measured not to converge on these problems.
   bool phase_exact_hessian = true;

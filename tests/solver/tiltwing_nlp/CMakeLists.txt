@@ -7,7 +7,8 @@ add_executable(tiltwing_vtol_report vtol_report.cc)
 target_link_libraries(tiltwing_vtol_report PRIVATE vertiplan_solver)
 vertiplan_add_gtest(NAME tiltwing_nlp_hessian_test
   SOURCES vtol_hessian_test.cc LIBS vertiplan_solver)
-# The landing end to end on a coarse mesh: about a minute.
+# The landing end to end on a coarse mesh and the certified take-off
+# (refined): a minute or two.
 vertiplan_add_gtest(NAME tiltwing_nlp_regression_test
   SOURCES vtol_regression_test.cc LIBS vertiplan_solver
   LABELS slow TIMEOUT 900)

@@ -198,8 +198,24 @@ TEST(VtolMissions, EnvelopeBackOffTightensTheNlpBoundsOnly) {
     EXPECT_GE(la.initial_state[i], tight.phases[0].state_lower[i]) << i;
     EXPECT_LE(la.initial_state[i], tight.phases[0].state_upper[i]) << i;
   }
+  // Path rows: the load factors (and the climb row) tightened for the NLP,
+  // the certificate's bounds sharp.
+  VtolPhaseRows rows;
+  rows.climb_gradient_min = 0.1;
+  const TiltwingPathConstraint c(model, m::TiltwingLimits{},
+                                 VtolProcedureVolume{}, rows,
+                                 VtolRowBackoff{0.025, 0.05, 1.0});
+  EXPECT_NEAR(c.lower()[2], 0.825, 1e-12);
+  EXPECT_NEAR(c.upper()[2], 1.275, 1e-12);
+  EXPECT_NEAR(c.certified_lower()[2], 0.8, 1e-12);
+  EXPECT_NEAR(c.certified_upper()[0], 0.35, 1e-12);
+  EXPECT_NEAR(c.lower()[c.size() - 1], 0.005, 1e-12);
+  EXPECT_EQ(c.certified_lower()[c.size() - 1], 0.0);
   VtolSolveOptions o;
   EXPECT_EQ(o.Validate(2), "");
+  o.row_backoff.volume_m = -1.0;
+  EXPECT_NE(o.Validate(2).find("row_backoff.volume_m"), std::string::npos);
+  o.row_backoff.volume_m = 1.0;
   o.envelope_backoff = 0.2;
   EXPECT_NE(o.Validate(2).find("envelope_backoff"), std::string::npos);
 }

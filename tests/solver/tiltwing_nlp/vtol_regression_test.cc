@@ -1,4 +1,5 @@
-// Regression of the VTOL landing from its INDI-flown guess on a coarse
+// Regression of the VTOL take-off (certified, refined) and landing from
+// their INDI-flown guesses; the landing on a coarse
 // mesh (the divide and conquer of docs/tiltwing.md, differenced exact
 // Hessian): the full problem converges, and its energy and phase times stay
 // at the measured values. The energies are checked against P_el
@@ -49,6 +50,29 @@ TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
   // Measured: 2.55 MJ (approach 1.01, landing 1.54) in 27.8 + 13.2 s.
   ExpectConvergedNear(r, 2.55, {27.8, 13.2});
   // Through the conversion the blown wing flies beyond stall (paper, 5.2).
+  EXPECT_GT(r.phases[0].stall_seconds, 1.0);
+}
+
+// The certified take-off configuration of docs/tiltwing.md (the
+// vtol_takeoff API defaults): the full problem from the INDI flights, three
+// mesh-refinement passes, 8 kW rate penalties, rows backed off.
+TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
+  VtolSolveOptions o;
+  o.divide_and_conquer = false;
+  o.intervals = {8, 8, 12, 10};
+  o.refine_passes = 3;
+  o.mesh_tolerance = 2e-3;
+  o.rate_penalty_w = 8000.0;
+  o.body_rate_penalty_w = 8000.0;
+  o.row_backoff = VtolRowBackoff{0.025, 0.05, 2.0};
+  const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
+  // Measured: 6.739 MJ in 6.26 + 14.65 + 43.39 + 5.00 s, 251 iterations.
+  ExpectConvergedNear(r, 6.74, {6.26, 14.65, 43.39, 5.0});
+  EXPECT_TRUE(r.mesh_converged) << r.message;
+  // The certificate (re-integration, dense-grid rows, sharp volume) passes.
+  EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
+  EXPECT_EQ(r.status, VtolStatus::kSolved) << r.message;
+  // Beyond stall in the transition, as in the paper (section 4.4).
   EXPECT_GT(r.phases[0].stall_seconds, 1.0);
 }
 

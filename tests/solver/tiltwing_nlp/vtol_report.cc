@@ -5,7 +5,8 @@
 // level, EXACT = exact Hessian ("pf": phases, full; default both), AD2 = the
 // exact Hessian by nested AD (default: differences of Ad1 gradients), NODC = no
 // divide and conquer, ENVBO = envelope back-off
-// (fraction of each Table 4 bound), NBO = load-factor back-off (g).
+// (fraction of each Table 4 bound), NBO = load-factor back-off (g), CLIMBBO =
+// climb-gradient back-off (m/s), VOLBO = volume back-off (m).
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -38,7 +39,12 @@ int main(int argc, char** argv) {
   if (const char* s = std::getenv("MESHTOL")) o.mesh_tolerance = std::atof(s);
   if (const char* s = std::getenv("BODYW"))
     o.body_rate_penalty_w = std::atof(s);
-  if (const char* s = std::getenv("NBO")) o.load_factor_backoff = std::atof(s);
+  if (const char* s = std::getenv("NBO"))
+    o.row_backoff.load_factor_g = std::atof(s);
+  if (const char* s = std::getenv("CLIMBBO"))
+    o.row_backoff.climb_gradient_mps = std::atof(s);
+  if (const char* s = std::getenv("VOLBO"))
+    o.row_backoff.volume_m = std::atof(s);
   if (const char* s = std::getenv("ENVBO")) o.envelope_backoff = std::atof(s);
   if (const char* s = std::getenv("PHASEIT"))
     o.phase_max_iterations = std::atoi(s);
