@@ -107,7 +107,7 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
       const std::string at = ph.name + "/";
       const auto sn = model.state_names();
       for (int j = 0; j < nx; ++j) {
-        // Table 4 sharp, not the NLP's backed-off attitude bounds.
+        // Table 4 sharp, not the NLP's backed-off bounds.
         const double lo = j < 9 ? env.lower[j] : ph.state_lower[j];
         const double hi = j < 9 ? env.upper[j] : ph.state_upper[j];
         const double v = std::max({lo - x[j], x[j] - hi, 0.0}) /
