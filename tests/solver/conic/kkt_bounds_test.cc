@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "solver/conic/kkt_system.h"
+#include "tests/solver/conic/test_support.h"
 
 namespace vertiplan::conic {
 namespace {
@@ -92,15 +93,7 @@ Mat DenseKkt(const Data& d, const ConeSet& cs) {
   K.topLeftCorner(n, n) = d.Pfull;
   K.block(0, n, n, nc) = d.Afull.transpose();
   K.block(n, 0, nc, n) = d.Afull;
-  Mat W(m, m);
-  Vec e(m), y(m);
-  for (int j = 0; j < m; ++j) {
-    e.setZero();
-    e[j] = 1;
-    cs.MulW(e.data(), y.data());
-    W.col(j) = y;
-  }
-  K.bottomRightCorner(m, m) = -W.transpose() * W;
+  K.bottomRightCorner(m, m) = testing::DenseMinusWtW(cs);
   return K;
 }
 

@@ -60,17 +60,8 @@ Mat DenseReducedKkt(const Fixture& f, const ConeSet& cs) {
   K.topLeftCorner(n, n) = Mat(testing::SymmetricP(f.pr));
   K.block(0, n, n, nc) = Mat(f.Ahat).transpose();
   K.block(n, 0, nc, n) = Mat(f.Ahat);
-  // -W'W from the dense action of W.
   const int m = cs.rows();
-  Mat W(m, m);
-  Vec e(m), y(m);
-  for (int j = 0; j < m; ++j) {
-    e.setZero();
-    e[j] = 1;
-    cs.MulW(e.data(), y.data());
-    W.col(j) = y;
-  }
-  K.bottomRightCorner(m, m) = -W.transpose() * W;
+  K.bottomRightCorner(m, m) = testing::DenseMinusWtW(cs);
   return K;
 }
 

@@ -124,4 +124,17 @@ std::string CheckDualCertificate(const Problem& pr, const Solution& sol,
   return "";
 }
 
+Eigen::MatrixXd DenseMinusWtW(const ConeSet& cs) {
+  const int m = cs.rows();
+  Eigen::MatrixXd W(m, m);
+  Eigen::VectorXd e(m), y(m);
+  for (int j = 0; j < m; ++j) {
+    e.setZero();
+    e[j] = 1;
+    cs.MulW(e.data(), y.data());
+    W.col(j) = y;
+  }
+  return -W.transpose() * W;
+}
+
 }  // namespace vertiplan::conic::testing

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "solver/conic/cone_set.h"
 #include "solver/conic/problem.h"
 #include "solver/conic/solution.h"
 
@@ -34,5 +35,8 @@ std::string CheckDualCertificate(const Problem& pr, const Solution& sol,
 double Objective(const Problem& pr, const Eigen::VectorXd& x);
 // Full symmetric P from the stored upper triangle.
 SparseMatrix SymmetricP(const Problem& pr);
+// -W'W of the current scaling of `cs`, from the dense action of W (the
+// independent form of the KKT matrix's cone block).
+Eigen::MatrixXd DenseMinusWtW(const ConeSet& cs);
 
 }  // namespace vertiplan::conic::testing
