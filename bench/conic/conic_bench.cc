@@ -9,6 +9,7 @@
 //                                      [--soc-expansion-min-dim K]
 //                                      [--static-reg EPS]
 //                                      [--refinement-steps K]
+//                                      [--verbosity V]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
 // the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
@@ -76,6 +77,7 @@ struct Options {
   double static_reg = -1.0;
   // Settings::refinement_steps; negative: the default.
   int refinement_steps = -1;
+  int verbosity = 0;  // Settings::verbosity (2: one line per iteration)
 };
 
 void Run(const Case& c, const Options& o, bool eliminate_bounds) {
@@ -85,6 +87,7 @@ void Run(const Case& c, const Options& o, bool eliminate_bounds) {
   settings.soc_expansion_min_dim = o.expansion_min_dim;
   if (o.static_reg >= 0.0) settings.static_regularization = o.static_reg;
   if (o.refinement_steps >= 0) settings.refinement_steps = o.refinement_steps;
+  settings.verbosity = o.verbosity;
   const std::string name = c.name + (eliminate_bounds ? " [elim]" : "");
   if (o.refinement_fraction >= 0.0) {
     settings.refinement_inexact_fraction = o.refinement_fraction;
@@ -179,6 +182,8 @@ int main(int argc, char** argv) {
       }
     } else if (!std::strcmp(argv[i], "--refinement-steps") && i + 1 < argc) {
       o.refinement_steps = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--verbosity") && i + 1 < argc) {
+      o.verbosity = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--static-reg") && i + 1 < argc) {
       o.static_reg = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--soc-expansion-min-dim") &&
@@ -190,7 +195,8 @@ int main(int argc, char** argv) {
                    "[--no-ipopt] [--detail] [--filter SUBSTRING] "
                    "[--refinement-fraction F] [--kernels] "
                    "[--bounds on|off|both] [--soc-expansion-min-dim K] "
-                   "[--static-reg EPS] [--refinement-steps K]\n");
+                   "[--static-reg EPS] [--refinement-steps K] "
+                   "[--verbosity V]\n");
       return 2;
     }
   }

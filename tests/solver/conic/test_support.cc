@@ -62,6 +62,37 @@ OptimalityReport CheckOptimality(const Problem& pr, const Solution& sol) {
   return r;
 }
 
+StoppingMeasures RecomputeStoppingMeasures(const Problem& pr,
+                                           const Solution& sol) {
+  auto inf = [](const Eigen::VectorXd& v) {
+    return v.size() ? v.lpNorm<Eigen::Infinity>() : 0.0;
+  };
+  const SparseMatrix P = SymmetricP(pr);
+  const Eigen::VectorXd Px = P * sol.x;
+  double rp = 0.0;
+  Eigen::VectorXd g = Px + pr.q;
+  double p_obj = 0.5 * sol.x.dot(Px) + pr.q.dot(sol.x);
+  double d_obj = -0.5 * sol.x.dot(Px);
+  if (pr.A.rows() > 0) {
+    rp = std::max(rp, inf(pr.A * sol.x - pr.b));
+    g += pr.A.transpose() * sol.y;
+    d_obj -= pr.b.dot(sol.y);
+  }
+  if (pr.G.rows() > 0) {
+    rp = std::max(rp, inf(pr.G * sol.x + sol.s - pr.h));
+    g += pr.G.transpose() * sol.z;
+    d_obj -= pr.h.dot(sol.z);
+  }
+  const double nx = inf(sol.x), ns = inf(sol.s);
+  const double nyz = std::max(inf(sol.y), inf(sol.z));
+  StoppingMeasures m;
+  m.pres = rp / std::max(1.0, std::max(inf(pr.b), inf(pr.h)) + nx + ns);
+  m.dres = inf(g) / std::max(1.0, inf(pr.q) + nx + nyz);
+  m.gap_rel = std::max(std::abs(p_obj - d_obj), std::abs(sol.s.dot(sol.z))) /
+              std::max(1.0, std::min(std::abs(p_obj), std::abs(d_obj)));
+  return m;
+}
+
 std::string CheckPrimalCertificate(const Problem& pr, const Solution& sol,
                                    double tol) {
   std::ostringstream os;

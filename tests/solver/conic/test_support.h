@@ -21,6 +21,21 @@ struct OptimalityReport {
 };
 OptimalityReport CheckOptimality(const Problem& pr, const Solution& sol);
 
+// The solver's own stopping measures (docs/conic.md), recomputed on the
+// original data from the returned solution: normwise relative residuals
+//   pres = max(||Ax - b||, ||Gx + s - h||) / max(1, max(||b||, ||h||) + ||x||
+//          + ||s||)
+//   dres = ||Px + q + A'y + G'z|| / max(1, ||q|| + ||x|| + ||(y, z)||)
+// and gap_rel = max(|p - d|, |s'z|) / max(1, min(|p|, |d|)) with p, d the
+// primal and dual objectives (inf-norms). What Status::kSolved promises is
+// each below the tolerances, and kAlmostSolved the same times
+// Settings::reduced_tol_factor.
+struct StoppingMeasures {
+  double pres = 0, dres = 0, gap_rel = 0;
+};
+StoppingMeasures RecomputeStoppingMeasures(const Problem& pr,
+                                           const Solution& sol);
+
 // Farkas certificate (y, z): A'y + G'z = 0, z in K, b'y + h'z < 0.
 // Returns "" when ||A'y + G'z||_inf / max(1, ||(y, z)||_inf) <= tol |b'y +
 // h'z|.
