@@ -9,7 +9,7 @@
 //                                      [--soc-expansion-min-dim K]
 //                                      [--static-reg EPS]
 //                                      [--refinement-steps K]
-//                                      [--verbosity V]
+//                                      [--step-fraction F] [--verbosity V]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
 // the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
@@ -78,6 +78,7 @@ struct Options {
   // Settings::refinement_steps; negative: the default.
   int refinement_steps = -1;
   int verbosity = 0;  // Settings::verbosity (2: one line per iteration)
+  double step_fraction = -1.0;  // Settings::step_fraction; negative: default
 };
 
 void Run(const Case& c, const Options& o, bool eliminate_bounds) {
@@ -88,6 +89,7 @@ void Run(const Case& c, const Options& o, bool eliminate_bounds) {
   if (o.static_reg >= 0.0) settings.static_regularization = o.static_reg;
   if (o.refinement_steps >= 0) settings.refinement_steps = o.refinement_steps;
   settings.verbosity = o.verbosity;
+  if (o.step_fraction > 0.0) settings.step_fraction = o.step_fraction;
   const std::string name = c.name + (eliminate_bounds ? " [elim]" : "");
   if (o.refinement_fraction >= 0.0) {
     settings.refinement_inexact_fraction = o.refinement_fraction;
@@ -182,6 +184,8 @@ int main(int argc, char** argv) {
       }
     } else if (!std::strcmp(argv[i], "--refinement-steps") && i + 1 < argc) {
       o.refinement_steps = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--step-fraction") && i + 1 < argc) {
+      o.step_fraction = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--verbosity") && i + 1 < argc) {
       o.verbosity = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--static-reg") && i + 1 < argc) {
@@ -196,7 +200,7 @@ int main(int argc, char** argv) {
                    "[--refinement-fraction F] [--kernels] "
                    "[--bounds on|off|both] [--soc-expansion-min-dim K] "
                    "[--static-reg EPS] [--refinement-steps K] "
-                   "[--verbosity V]\n");
+                   "[--step-fraction F] [--verbosity V]\n");
       return 2;
     }
   }
