@@ -10,6 +10,7 @@
 //                                      [--static-reg EPS]
 //                                      [--refinement-steps K]
 //                                      [--step-fraction F] [--verbosity V]
+//                                      [--condense-socs]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
 // the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
@@ -79,6 +80,7 @@ struct Options {
   int refinement_steps = -1;
   int verbosity = 0;  // Settings::verbosity (2: one line per iteration)
   double step_fraction = -1.0;  // Settings::step_fraction; negative: default
+  bool condense = false;        // Settings::condense_socs
 };
 
 void Run(const Case& c, const Options& o, bool eliminate_bounds) {
@@ -90,7 +92,9 @@ void Run(const Case& c, const Options& o, bool eliminate_bounds) {
   if (o.refinement_steps >= 0) settings.refinement_steps = o.refinement_steps;
   settings.verbosity = o.verbosity;
   if (o.step_fraction > 0.0) settings.step_fraction = o.step_fraction;
-  const std::string name = c.name + (eliminate_bounds ? " [elim]" : "");
+  settings.condense_socs = o.condense;
+  const std::string name = c.name + (eliminate_bounds ? " [elim]" : "") +
+                           (o.condense ? " [cond]" : "");
   if (o.refinement_fraction >= 0.0) {
     settings.refinement_inexact_fraction = o.refinement_fraction;
   }
@@ -184,6 +188,8 @@ int main(int argc, char** argv) {
       }
     } else if (!std::strcmp(argv[i], "--refinement-steps") && i + 1 < argc) {
       o.refinement_steps = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--condense-socs")) {
+      o.condense = true;
     } else if (!std::strcmp(argv[i], "--step-fraction") && i + 1 < argc) {
       o.step_fraction = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--verbosity") && i + 1 < argc) {
@@ -200,7 +206,7 @@ int main(int argc, char** argv) {
                    "[--refinement-fraction F] [--kernels] "
                    "[--bounds on|off|both] [--soc-expansion-min-dim K] "
                    "[--static-reg EPS] [--refinement-steps K] "
-                   "[--step-fraction F] [--verbosity V]\n");
+                   "[--step-fraction F] [--verbosity V] [--condense-socs]\n");
       return 2;
     }
   }

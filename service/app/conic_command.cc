@@ -78,6 +78,8 @@ std::string ApplySettings(const std::string& text, conic::Settings* s) {
         s->soc_expansion_min_dim = value.get<int>();
       else if (key == "eliminate_bounds")
         s->eliminate_bounds = value.get<bool>();
+      else if (key == "condense_socs")
+        s->condense_socs = value.get<bool>();
       else
         return "--settings: unknown field \"" + key + "\"";
     } catch (const json::exception&) {

@@ -3,6 +3,7 @@
 #include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <utility>
 
@@ -76,6 +77,33 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
       row_col[r] = j;
     }
   }
+  const int nsoc = cones.num_soc();
+  // Condensable SOCs: an empty t-row and at most one nonzero in each other
+  // row, in distinct columns.
+  soc_condensed_.assign(nsoc, -1);
+  std::vector<char> row_condensed(nc, 0);
+  int ncs = 0;
+  if (options_.condense_socs) {
+    std::vector<int> seen;
+    for (int c = 0; c < nsoc; ++c) {
+      const int r0 = p_ + cones.soc_offset(c);
+      const int k = cones.soc_dim(c);
+      bool ok = row_count[r0] == 0;
+      seen.clear();
+      for (int i = 1; i < k && ok; ++i) {
+        if (row_count[r0 + i] > 1) ok = false;
+        if (row_count[r0 + i] == 1) seen.push_back(row_col[r0 + i]);
+      }
+      std::sort(seen.begin(), seen.end());
+      if (ok && std::adjacent_find(seen.begin(), seen.end()) != seen.end()) {
+        ok = false;
+      }
+      if (!ok) continue;
+      soc_condensed_[c] = ncs++;
+      for (int i = 0; i < k; ++i) row_condensed[r0 + i] = 1;
+    }
+  }
+  // Eliminated rows: the bound rows first, then the condensed SOCs' rows.
   bnd_row_.clear();
   bnd_k_.clear();
   std::vector<int> bnd_col;
@@ -87,21 +115,38 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
       bnd_row_.push_back(r - p_);
       bnd_k_.push_back(row_k[r]);
       bnd_col.push_back(row_col[r]);
-    } else {
+    } else if (!row_condensed[r]) {
       kidx_[r] = n_ + kept++;
     }
   }
+  nbounds_ = static_cast<int>(bnd_row_.size());
+  cs_cone_.assign(ncs, 0);
+  cs_first_.assign(ncs + 1, nbounds_);
+  for (int c = 0; c < nsoc; ++c) {
+    const int cc = soc_condensed_[c];
+    if (cc < 0) continue;
+    const int r0 = p_ + cones.soc_offset(c);
+    cs_cone_[cc] = c;
+    cs_first_[cc] = static_cast<int>(bnd_row_.size());
+    for (int i = 0; i < cones.soc_dim(c); ++i) {
+      bnd_row_.push_back(r0 + i - p_);
+      bnd_k_.push_back(row_count[r0 + i] == 1 ? row_k[r0 + i] : -1);
+      bnd_col.push_back(row_count[r0 + i] == 1 ? row_col[r0 + i] : -1);
+    }
+  }
   nb_ = static_cast<int>(bnd_row_.size());
+  cs_first_[ncs] = nb_;
 
-  const int nsoc = cones.num_soc();
   soc_expanded_.assign(nsoc, -1);
   int nexp = 0;
   for (int c = 0; c < nsoc; ++c) {
-    if (cones.soc_dim(c) >= options_.expansion_min_dim) {
+    if (soc_condensed_[c] < 0 &&
+        cones.soc_dim(c) >= options_.expansion_min_dim) {
       soc_expanded_[c] = nexp++;
     }
   }
   const int nkept = n_ + kept;  // x and the kept constraint rows
+  nkept_ = nkept;
   dim_ = nkept + 2 * nexp;
 
   // Entries of the upper triangle in the original order; slot = index.
@@ -134,6 +179,33 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
       if (ki >= 0) amap_[k] = add(j, ki);
     }
   }
+  // Condensed SOCs: the (column, column) entries of G_c' H_c^-1 G_c, found
+  // among the entries so far or added.
+  cs_pair_start_.assign(ncs + 1, 0);
+  cs_pair_slots_.clear();
+  if (ncs > 0) {
+    std::map<std::pair<int, int>, int> where;
+    for (int t = 0; t < static_cast<int>(entries.size()); ++t) {
+      where.emplace(entries[t], t);
+    }
+    for (int cc = 0; cc < ncs; ++cc) {
+      cs_pair_start_[cc] = static_cast<int>(cs_pair_slots_.size());
+      for (int a = cs_first_[cc]; a < cs_first_[cc + 1]; ++a) {
+        if (bnd_col[a] < 0) continue;
+        for (int b = a; b < cs_first_[cc + 1]; ++b) {
+          if (bnd_col[b] < 0) continue;
+          const std::pair<int, int> key(std::min(bnd_col[a], bnd_col[b]),
+                                        std::max(bnd_col[a], bnd_col[b]));
+          auto it = where.find(key);
+          if (it == where.end()) {
+            it = where.emplace(key, add(key.first, key.second)).first;
+          }
+          cs_pair_slots_.push_back(it->second);
+        }
+      }
+    }
+    cs_pair_start_[ncs] = static_cast<int>(cs_pair_slots_.size());
+  }
   soc_block_start_.assign(nsoc + 1, 0);
   block_slots_.clear();
   exp_vslot_start_.assign(nexp, 0);
@@ -143,6 +215,7 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   exp_slots_.clear();
   for (int c = 0; c < nsoc; ++c) {
     soc_block_start_[c] = static_cast<int>(block_slots_.size());
+    if (soc_condensed_[c] >= 0) continue;
     const int k = cones.soc_dim(c);
     // SOC rows are never eliminated and follow the orthant: contiguous.
     const int base = kidx_[p_ + cones.soc_offset(c)];
@@ -175,22 +248,30 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   // order used without elimination, then restricted to the kept rows: the
   // ordering (and so the factor and its roundoff) is the one the full matrix
   // gets, minus the bound rows, which minimum degree takes first anyway.
-  const int full_dim = dim_ + nb_;
+  // (Condensed SOC rows are not part of it: their pairs are entries.)
+  const int full_dim = dim_ + nbounds_;
+  std::vector<int> full_row(nc, -1);
+  {
+    int t = n_;
+    for (int r = 0; r < nc; ++r) {
+      if (!row_condensed[r]) full_row[r] = t++;
+    }
+  }
   std::vector<int> full_index(dim_);
   for (int j = 0; j < n_; ++j) full_index[j] = j;
   for (int r = 0; r < nc; ++r) {
-    if (kidx_[r] >= 0) full_index[kidx_[r]] = n_ + r;
+    if (kidx_[r] >= 0) full_index[kidx_[r]] = full_row[r];
   }
-  for (int i = nkept; i < dim_; ++i) full_index[i] = i + nb_;
+  for (int i = nkept; i < dim_; ++i) full_index[i] = i + nbounds_;
   SparseMatrix pattern(full_dim, full_dim);
   {
     std::vector<Eigen::Triplet<double, int>> trip;
-    trip.reserve(entries.size() + 2 * nb_);
+    trip.reserve(entries.size() + 2 * nbounds_);
     for (const auto& [i, j] : entries) {
       trip.emplace_back(full_index[i], full_index[j], 1.0);
     }
-    for (int b = 0; b < nb_; ++b) {
-      const int r = n_ + p_ + bnd_row_[b];
+    for (int b = 0; b < nbounds_; ++b) {
+      const int r = full_row[p_ + bnd_row_[b]];
       trip.emplace_back(bnd_col[b], r, 1.0);
       trip.emplace_back(r, r, 1.0);
     }
@@ -249,14 +330,17 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   remap(exp_slots_);
   remap(exp_vdiag_);
   remap(exp_udiag_);
+  remap(cs_pair_slots_);
   values_.assign(nnz, 0.0);
   fvalues_.assign(nb_ > 0 ? nnz : 0, 0.0);
   bnd_px_.assign(nb_, 0);
   bnd_slot_.assign(nb_, 0);
   for (int b = 0; b < nb_; ++b) {
-    bnd_px_[b] = newpos_[bnd_col[b]];
-    bnd_slot_[b] = diag_[bnd_col[b]];
+    bnd_px_[b] = bnd_col[b] >= 0 ? newpos_[bnd_col[b]] : -1;
+    bnd_slot_[b] = bnd_col[b] >= 0 ? diag_[bnd_col[b]] : -1;
   }
+  cs_w_.assign(nb_ - nbounds_, 0.0);
+  cs_eta_.assign(ncs, 1.0);
   bnd_g_.assign(nb_, 0.0);
   bnd_h_.assign(nb_, 1.0);
   bnd_inv_.assign(nb_, 1.0);
@@ -339,7 +423,9 @@ void KktSystem::FillData(const SparseMatrix& P, const SparseMatrix& Ahat) {
   for (int k = 0; k < static_cast<int>(amap_.size()); ++k) {
     if (amap_[k] >= 0) values_[amap_[k]] = Ahat.valuePtr()[k];
   }
-  for (int b = 0; b < nb_; ++b) bnd_g_[b] = Ahat.valuePtr()[bnd_k_[b]];
+  for (int b = 0; b < nb_; ++b) {
+    bnd_g_[b] = bnd_k_[b] >= 0 ? Ahat.valuePtr()[bnd_k_[b]] : 0.0;
+  }
   for (int r = 0; r < p_; ++r) values_[diag_[kidx_[r]]] = -eps;
 }
 
@@ -349,10 +435,17 @@ bool KktSystem::FillCones(const ConeSet& cones) {
     const int ki = kidx_[p_ + i];
     if (ki >= 0) values_[diag_[ki]] = -(cones.OrthantH(i) + eps);
   }
-  for (int b = 0; b < nb_; ++b) bnd_h_[b] = cones.OrthantH(bnd_row_[b]);
+  for (int b = 0; b < nbounds_; ++b) bnd_h_[b] = cones.OrthantH(bnd_row_[b]);
   bool ok = true;
   for (int c = 0; c < cones.num_soc(); ++c) {
     const int k = cones.soc_dim(c);
+    const int cc = soc_condensed_[c];
+    if (cc >= 0) {
+      const double* w = cones.SocW(c);
+      std::copy(w, w + k, cs_w_.data() + cs_first_[cc] - nbounds_);
+      cs_eta_[cc] = cones.SocEta(c);
+      continue;
+    }
     const int off = kidx_[p_ + cones.soc_offset(c)];
     const int e = soc_expanded_[c];
     if (e < 0) {
@@ -397,9 +490,29 @@ bool KktSystem::Factor() {
     // The Schur complement of the regularised bound rows.
     const double eps = options_.static_reg;
     std::copy(values_.begin(), values_.end(), fvalues_.begin());
-    for (int b = 0; b < nb_; ++b) {
+    for (int b = 0; b < nbounds_; ++b) {
       bnd_inv_[b] = 1.0 / (bnd_h_[b] + eps);
       fvalues_[bnd_slot_[b]] += bnd_g_[b] * bnd_g_[b] * bnd_inv_[b];
+    }
+    // Condensed SOCs: G' H^-1 G with H^-1 = eta^-2 (2 Jw (Jw)' - J), whose
+    // u-block eta^-2 (I + 2 w_u w_u') is a sum of positive terms (the t-row
+    // is empty, so the cancelling t entries never enter).
+    const int ncs = static_cast<int>(cs_cone_.size());
+    for (int cc = 0; cc < ncs; ++cc) {
+      const double ie2 = 1.0 / (cs_eta_[cc] * cs_eta_[cc]);
+      const int first = cs_first_[cc], last = cs_first_[cc + 1];
+      const double* w = cs_w_.data() + first - nbounds_;
+      int t = cs_pair_start_[cc];
+      for (int a = first; a < last; ++a) {
+        if (bnd_slot_[a] < 0) continue;
+        const double wa = w[a - first];
+        for (int b = a; b < last; ++b) {
+          if (bnd_slot_[b] < 0) continue;
+          const double wb = w[b - first];
+          const double hinv = ie2 * ((a == b ? 1.0 : 0.0) + 2.0 * wa * wb);
+          fvalues_[cs_pair_slots_[t++]] += bnd_g_[a] * bnd_g_[b] * hinv;
+        }
+      }
     }
     fv = fvalues_.data();
   }
@@ -543,7 +656,7 @@ void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
       m1 = std::max(m1, std::abs(v));
     }
   }
-  for (int i = n_ + nc - nb_; i < dim_; ++i) b[np[i]] = x[np[i]] = 0.0;
+  for (int i = nkept_; i < dim_; ++i) b[np[i]] = x[np[i]] = 0.0;
   r->rhs_norm = std::max(m0, m1);
   for (int k = 0; k < nb_; ++k) r->bb[k] = rz[p_ + bnd_row_[k]];
 }
@@ -562,24 +675,79 @@ void KktSystem::Store(const Rhs& r, double* x, double* z) const {
 }
 
 void KktSystem::ReduceRhs(const double* rb, double* v) const {
-  for (int k = 0; k < nb_; ++k)
+  for (int k = 0; k < nbounds_; ++k)
     v[bnd_px_[k]] += bnd_g_[k] * rb[k] * bnd_inv_[k];
+  // Condensed SOCs: v += G' H^-1 r; (H^-1 r)_a = eta^-2 (r_a - 2 w_a (Jw)'r)
+  // on the u rows.
+  const int ncs = static_cast<int>(cs_cone_.size());
+  for (int cc = 0; cc < ncs; ++cc) {
+    const int first = cs_first_[cc], last = cs_first_[cc + 1];
+    const double* w = cs_w_.data() + first - nbounds_;
+    const double* r = rb + first;
+    double jwr = w[0] * r[0];
+    for (int a = 1; a < last - first; ++a) jwr -= w[a] * r[a];
+    const double ie2 = 1.0 / (cs_eta_[cc] * cs_eta_[cc]);
+    for (int a = first + 1; a < last; ++a) {
+      if (bnd_px_[a] < 0) continue;
+      const int i = a - first;
+      v[bnd_px_[a]] += bnd_g_[a] * ie2 * (r[i] - 2.0 * w[i] * jwr);
+    }
+  }
 }
 
 void KktSystem::RecoverBounds(const double* v, const double* rb,
                               double* zb) const {
-  for (int k = 0; k < nb_; ++k) {
+  for (int k = 0; k < nbounds_; ++k) {
     zb[k] = (bnd_g_[k] * v[bnd_px_[k]] - rb[k]) * bnd_inv_[k];
+  }
+  // Condensed SOCs: z = H^-1 (G x - r) = eta^-2 (2 Jw (Jw)'q - J q).
+  const int ncs = static_cast<int>(cs_cone_.size());
+  for (int cc = 0; cc < ncs; ++cc) {
+    const int first = cs_first_[cc], last = cs_first_[cc + 1];
+    const int k = last - first;
+    const double* w = cs_w_.data() + first - nbounds_;
+    double* z = zb + first;
+    // q into z first (G's t-row is empty).
+    for (int a = first; a < last; ++a) {
+      z[a - first] =
+          (bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0) - rb[a];
+    }
+    double jwq = w[0] * z[0];
+    for (int i = 1; i < k; ++i) jwq -= w[i] * z[i];
+    const double ie2 = 1.0 / (cs_eta_[cc] * cs_eta_[cc]);
+    z[0] = ie2 * (2.0 * w[0] * jwq - z[0]);
+    for (int i = 1; i < k; ++i) z[i] = ie2 * (z[i] - 2.0 * w[i] * jwq);
   }
 }
 
 double KktSystem::Residual(const Rhs& q, const double* x, const double* zb,
                            double* r, double* rb) const {
-  // r already holds the reduced matrix times x; add the bound rows' columns
-  // and rows of the full unregularised matrix.
-  for (int k = 0; k < nb_; ++k) {
+  // r already holds the reduced matrix times x; add the eliminated rows'
+  // columns and rows of the full unregularised matrix.
+  for (int k = 0; k < nbounds_; ++k) {
     r[bnd_px_[k]] += bnd_g_[k] * zb[k];
     rb[k] = bnd_g_[k] * x[bnd_px_[k]] - bnd_h_[k] * zb[k];
+  }
+  // Condensed SOCs: H z = eta^2 (2 w w'z - J z).
+  const int ncs = static_cast<int>(cs_cone_.size());
+  for (int cc = 0; cc < ncs; ++cc) {
+    const int first = cs_first_[cc], last = cs_first_[cc + 1];
+    const int k = last - first;
+    const double* w = cs_w_.data() + first - nbounds_;
+    const double* z = zb + first;
+    double wz = 0.0;
+    for (int i = 0; i < k; ++i) wz += w[i] * z[i];
+    const double e2 = cs_eta_[cc] * cs_eta_[cc];
+    for (int a = first; a < last; ++a) {
+      const int i = a - first;
+      const double hz = e2 * (2.0 * w[i] * wz - (i == 0 ? z[i] : -z[i]));
+      double gx = 0.0;
+      if (bnd_px_[a] >= 0) {
+        r[bnd_px_[a]] += bnd_g_[a] * z[i];
+        gx = bnd_g_[a] * x[bnd_px_[a]];
+      }
+      rb[a] = gx - hz;
+    }
   }
   const double e = SubtractNorm(q.b.data(), r, dim_);
   return nb_ > 0 ? std::max(e, SubtractNorm(q.bb.data(), rb, nb_)) : e;

@@ -36,6 +36,7 @@ class KktSystem {
     std::string backend = "ldl";  // "ldl" or "eigen"
     int expansion_min_dim = 3;
     bool eliminate_bounds = false;  // Settings::eliminate_bounds
+    bool condense_socs = false;     // Settings::condense_socs
     double static_reg = 1e-8;
     double dynamic_eps = 1e-13;
     double dynamic_delta = 2e-7;
@@ -166,8 +167,17 @@ class KktSystem {
   // Eliminated bound rows: orthant row, Ahat value index, permuted position
   // of x_j, slot of the (j, j) entry; value g, H (unregularised) and
   // 1 / (H + eps) as of the last FillData / FillCones / Factor.
-  int nb_ = 0;
+  // Eliminated rows: nbounds_ bound rows first, then the rows of the
+  // condensed SOCs (nb_ in all); bnd_k_, bnd_px_, bnd_slot_ are -1 for a
+  // condensed SOC row without a nonzero (the t-row).
+  int nb_ = 0, nbounds_ = 0, nkept_ = 0;
   std::vector<int> bnd_row_, bnd_k_, bnd_px_, bnd_slot_;
+  // Condensed SOCs: cone index, first eliminated row (cs_first_[cc] ..
+  // cs_first_[cc + 1]), slots of their (column, column) pairs in Factor()'s
+  // order, and w (indexed from nbounds_) and eta of the last FillCones().
+  std::vector<int> soc_condensed_;  // per SOC: condensed index or -1
+  std::vector<int> cs_cone_, cs_first_, cs_pair_start_, cs_pair_slots_;
+  std::vector<double> cs_w_, cs_eta_;
   std::vector<double> bnd_g_, bnd_h_, bnd_inv_;
   std::vector<double> fvalues_;  // values_ plus the bound contributions
 

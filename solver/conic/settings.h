@@ -45,6 +45,15 @@ struct Settings {
   // change flips two RCAM subproblem dumps (sub_10_it19, sub_19_it42) that
   // are as sensitive to a 1e-9 relative change of static_regularization.
   bool eliminate_bounds = false;
+  // Second-order cones whose t-row is constant (no variable: ||G_u x - h_u||
+  // <= h_t, e.g. a bound on a control's magnitude) and whose other rows have
+  // at most one nonzero each, in distinct columns, leave the factored matrix:
+  // G' H^-1 G, with H^-1 = eta^-2 (2 Jw (Jw)' - J) in closed form, is added
+  // to the columns' block (on the u rows a sum of positive terms, no
+  // cancellation), z is recovered after the solve, and the refinement drives
+  // the residual of the full system as with eliminate_bounds. OCP 100/4/3:
+  // KKT dimension 2087 -> 1493. Default false (see docs/conic.md).
+  bool condense_socs = false;
   // Refinement stops when the residual is below abs + rel * ||rhs||_inf.
   double refinement_abs_tol = 1e-12;
   double refinement_rel_tol = 1e-13;

@@ -745,6 +745,7 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   ko.backend = settings.kkt_backend;
   ko.expansion_min_dim = settings.soc_expansion_min_dim;
   ko.eliminate_bounds = settings.eliminate_bounds;
+  ko.condense_socs = settings.condense_socs;
   ko.static_reg = settings.static_regularization;
   ko.dynamic_eps = settings.dynamic_regularization_eps;
   ko.dynamic_delta = settings.dynamic_regularization_delta;

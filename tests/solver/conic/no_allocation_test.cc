@@ -59,13 +59,15 @@ TEST(NoAllocation, CounterWorks) {
             1);
 }
 
-void CheckProblem(const Problem& pr, bool eliminate_bounds = false) {
+void CheckProblem(const Problem& pr, bool eliminate_bounds = false,
+                  bool condense_socs = false) {
   Solver solver;
   Settings settings;
   settings.eliminate_bounds = eliminate_bounds;
+  settings.condense_socs = condense_socs;
   ASSERT_EQ(solver.Setup(pr, settings), Status::kUnsolved);
   // With elimination the paths below include the bound-row recovery.
-  if (eliminate_bounds) {
+  if (eliminate_bounds || condense_socs) {
     EXPECT_GT(solver.info().kkt_eliminated_rows, 0);
   } else {
     EXPECT_EQ(solver.info().kkt_eliminated_rows, 0);
@@ -101,6 +103,10 @@ TEST(NoAllocation, OcpShapedSolveAndUpdates) {
 
 TEST(NoAllocation, OcpShapedWithBoundRowsEliminated) {
   CheckProblem(bench::MakeOcpSocp({60, 6, 3, 1}), true);
+}
+
+TEST(NoAllocation, OcpShapedWithSocsCondensed) {
+  CheckProblem(bench::MakeOcpSocp({60, 6, 3, 1}), false, true);
 }
 
 TEST(NoAllocation, CancelCallbackAndInfeasibleExitDoNotAllocate) {

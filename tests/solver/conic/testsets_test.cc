@@ -47,10 +47,18 @@ double ObjectiveTolerance(const ProblemFile& f) {
   return tol;
 }
 
-// (file, Settings::eliminate_bounds): the default and the full-KKT baseline
-// must both pass.
-class TestSet : public ::testing::TestWithParam<std::tuple<std::string, bool>> {
-};
+// KKT forms every file must pass in: the default (full KKT), bound rows
+// eliminated, and bound rows eliminated with the constant-t SOCs condensed.
+enum class KktForm { kFull, kEliminated, kCondensed };
+
+const char* FormName(KktForm f) {
+  return f == KktForm::kFull         ? "full"
+         : f == KktForm::kEliminated ? "elim"
+                                     : "cond";
+}
+
+class TestSet
+    : public ::testing::TestWithParam<std::tuple<std::string, KktForm>> {};
 
 TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
   const std::string& file = std::get<0>(GetParam());
@@ -60,7 +68,9 @@ TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
   ASSERT_FALSE(f.expected_status.empty());
   Settings settings;
   settings.max_iterations = 200;
-  settings.eliminate_bounds = std::get<1>(GetParam());
+  const KktForm form = std::get<1>(GetParam());
+  settings.eliminate_bounds = form != KktForm::kFull;
+  settings.condense_socs = form == KktForm::kCondensed;
   Solver solver;
   ASSERT_EQ(solver.Setup(f.problem, settings), Status::kUnsolved)
       << solver.info().message;
@@ -69,9 +79,8 @@ TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
   const Solution& sol = solver.solution();
   RecordProperty("iterations", info.iterations);
   std::printf("%-40s %-5s %-18s it %3d obj %.10g\n", file.c_str(),
-              settings.eliminate_bounds ? "elim" : "full",
-              std::string(ToString(st)).c_str(), info.iterations,
-              info.objective);
+              FormName(form), std::string(ToString(st)).c_str(),
+              info.iterations, info.objective);
   if (f.expected_status == "optimal") {
     ASSERT_EQ(st, Status::kSolved) << info.message;
     ASSERT_TRUE(f.reference_objective.has_value());
@@ -108,19 +117,24 @@ TEST_P(TestSet, StatusObjectiveAndIndependentCheck) {
 }
 
 std::string TestName(
-    const ::testing::TestParamInfo<std::tuple<std::string, bool>>& info) {
-  std::string s = std::get<0>(info.param) +
-                  (std::get<1>(info.param) ? "_eliminated" : "_full_kkt");
+    const ::testing::TestParamInfo<std::tuple<std::string, KktForm>>& info) {
+  const KktForm f = std::get<1>(info.param);
+  std::string s =
+      std::get<0>(info.param) + (f == KktForm::kFull         ? "_full_kkt"
+                                 : f == KktForm::kEliminated ? "_eliminated"
+                                                             : "_condensed");
   for (char& c : s) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   }
   return s;
 }
 
-INSTANTIATE_TEST_SUITE_P(Qpsoc, TestSet,
-                         ::testing::Combine(::testing::ValuesIn(QpsocFiles()),
-                                            ::testing::Bool()),
-                         TestName);
+INSTANTIATE_TEST_SUITE_P(
+    Qpsoc, TestSet,
+    ::testing::Combine(::testing::ValuesIn(QpsocFiles()),
+                       ::testing::Values(KktForm::kFull, KktForm::kEliminated,
+                                         KktForm::kCondensed)),
+    TestName);
 
 }  // namespace
 }  // namespace vertiplan::conic
