@@ -340,7 +340,22 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     bnd_slot_[b] = bnd_col[b] >= 0 ? diag_[bnd_col[b]] : -1;
   }
   cs_w_.assign(nb_ - nbounds_, 0.0);
-  cs_eta_.assign(ncs, 1.0);
+  cs_e2_.assign(ncs, 1.0);
+  cs_ie2_.assign(ncs, 1.0);
+  // Row-wise lists of the eliminated rows' columns (for RowResidual2), in
+  // the order Residual() adds them.
+  eptr_.assign(dim_ + 1, 0);
+  for (int b = 0; b < nb_; ++b) {
+    if (bnd_px_[b] >= 0) ++eptr_[bnd_px_[b] + 1];
+  }
+  for (int i = 0; i < dim_; ++i) eptr_[i + 1] += eptr_[i];
+  eidx_.assign(eptr_[dim_], 0);
+  {
+    std::vector<int> next(eptr_.begin(), eptr_.end() - 1);
+    for (int b = 0; b < nb_; ++b) {
+      if (bnd_px_[b] >= 0) eidx_[next[bnd_px_[b]]++] = b;
+    }
+  }
   bnd_g_.assign(nb_, 0.0);
   bnd_h_.assign(nb_, 1.0);
   bnd_inv_.assign(nb_, 1.0);
@@ -443,7 +458,9 @@ bool KktSystem::FillCones(const ConeSet& cones) {
     if (cc >= 0) {
       const double* w = cones.SocW(c);
       std::copy(w, w + k, cs_w_.data() + cs_first_[cc] - nbounds_);
-      cs_eta_[cc] = cones.SocEta(c);
+      const double eta = cones.SocEta(c);
+      cs_e2_[cc] = eta * eta;
+      cs_ie2_[cc] = 1.0 / (eta * eta);
       continue;
     }
     const int off = kidx_[p_ + cones.soc_offset(c)];
@@ -499,7 +516,7 @@ bool KktSystem::Factor() {
     // is empty, so the cancelling t entries never enter).
     const int ncs = static_cast<int>(cs_cone_.size());
     for (int cc = 0; cc < ncs; ++cc) {
-      const double ie2 = 1.0 / (cs_eta_[cc] * cs_eta_[cc]);
+      const double ie2 = cs_ie2_[cc];
       const int first = cs_first_[cc], last = cs_first_[cc + 1];
       const double* w = cs_w_.data() + first - nbounds_;
       int t = cs_pair_start_[cc];
@@ -560,29 +577,6 @@ void KktSystem::MulUnshifted(const double* x, double* y) const {
   }
 }
 
-void KktSystem::MulUnshifted2(const double* x1, double* y1, const double* x2,
-                              double* y2) const {
-  for (int j = 0; j < dim_; ++j) {
-    y1[j] = -shift_[j] * x1[j];
-    y2[j] = -shift_[j] * x2[j];
-  }
-  for (int j = 0; j < dim_; ++j) {
-    const double a1 = x1[j], a2 = x2[j];
-    const int last = colptr_[j + 1] - 1;  // the diagonal (rows sorted)
-    double acc1 = values_[last] * a1, acc2 = values_[last] * a2;
-    for (int k = colptr_[j]; k < last; ++k) {
-      const int i = rows_[k];
-      const double v = values_[k];
-      y1[i] += v * a1;
-      y2[i] += v * a2;
-      acc1 += v * x1[i];
-      acc2 += v * x2[i];
-    }
-    y1[j] += acc1;
-    y2[j] += acc2;
-  }
-}
-
 double KktSystem::RowResidual(const double* b, const double* x,
                               double* r) const {
   // For one vector the column pass plus a subtraction measured faster than
@@ -591,9 +585,10 @@ double KktSystem::RowResidual(const double* b, const double* x,
   return SubtractNorm(b, r, dim_);
 }
 
-void KktSystem::RowResidual2(const double* b1, const double* x1, double* r1,
-                             double* e1, const double* b2, const double* x2,
-                             double* r2, double* e2) const {
+void KktSystem::RowResidual2(const double* b1, const double* x1,
+                             const double* zb1, double* r1, double* e1,
+                             const double* b2, const double* x2,
+                             const double* zb2, double* r2, double* e2) const {
   // Row i of K x summed in the order MulUnshifted uses (shift, then column
   // i, then the later columns), so the result is the same to the bit.
   const int* cp = colptr_.data();
@@ -602,6 +597,8 @@ void KktSystem::RowResidual2(const double* b1, const double* x1, double* r1,
   const int* tc = tcol_.data();
   const int* ts = tslot_.data();
   const double* v = values_.data();
+  const int* ep = eptr_.data();
+  const int* ei = eidx_.data();
   double m1 = 0.0, m2 = 0.0;
   for (int i = 0; i < dim_; ++i) {
     const double a1 = x1[i], a2 = x2[i];
@@ -621,6 +618,12 @@ void KktSystem::RowResidual2(const double* b1, const double* x1, double* r1,
       const int c = tc[t];
       y1 += vt * x1[c];
       y2 += vt * x2[c];
+    }
+    // The eliminated rows' columns (none without elimination).
+    for (int t = ep[i]; t < ep[i + 1]; ++t) {
+      const int k = ei[t];
+      y1 += bnd_g_[k] * zb1[k];
+      y2 += bnd_g_[k] * zb2[k];
     }
     const double d1 = b1[i] - y1, d2 = b2[i] - y2;
     r1[i] = d1;
@@ -686,7 +689,7 @@ void KktSystem::ReduceRhs(const double* rb, double* v) const {
     const double* r = rb + first;
     double jwr = w[0] * r[0];
     for (int a = 1; a < last - first; ++a) jwr -= w[a] * r[a];
-    const double ie2 = 1.0 / (cs_eta_[cc] * cs_eta_[cc]);
+    const double ie2 = cs_ie2_[cc];
     for (int a = first + 1; a < last; ++a) {
       if (bnd_px_[a] < 0) continue;
       const int i = a - first;
@@ -714,18 +717,15 @@ void KktSystem::RecoverBounds(const double* v, const double* rb,
     }
     double jwq = w[0] * z[0];
     for (int i = 1; i < k; ++i) jwq -= w[i] * z[i];
-    const double ie2 = 1.0 / (cs_eta_[cc] * cs_eta_[cc]);
+    const double ie2 = cs_ie2_[cc];
     z[0] = ie2 * (2.0 * w[0] * jwq - z[0]);
     for (int i = 1; i < k; ++i) z[i] = ie2 * (z[i] - 2.0 * w[i] * jwq);
   }
 }
 
-double KktSystem::Residual(const Rhs& q, const double* x, const double* zb,
-                           double* r, double* rb) const {
-  // r already holds the reduced matrix times x; add the eliminated rows'
-  // columns and rows of the full unregularised matrix.
+double KktSystem::EliminatedRowsResidual(const double* bb, const double* x,
+                                         const double* zb, double* rb) const {
   for (int k = 0; k < nbounds_; ++k) {
-    r[bnd_px_[k]] += bnd_g_[k] * zb[k];
     rb[k] = bnd_g_[k] * x[bnd_px_[k]] - bnd_h_[k] * zb[k];
   }
   // Condensed SOCs: H z = eta^2 (2 w w'z - J z).
@@ -737,20 +737,27 @@ double KktSystem::Residual(const Rhs& q, const double* x, const double* zb,
     const double* z = zb + first;
     double wz = 0.0;
     for (int i = 0; i < k; ++i) wz += w[i] * z[i];
-    const double e2 = cs_eta_[cc] * cs_eta_[cc];
+    const double e2 = cs_e2_[cc];
     for (int a = first; a < last; ++a) {
       const int i = a - first;
       const double hz = e2 * (2.0 * w[i] * wz - (i == 0 ? z[i] : -z[i]));
-      double gx = 0.0;
-      if (bnd_px_[a] >= 0) {
-        r[bnd_px_[a]] += bnd_g_[a] * z[i];
-        gx = bnd_g_[a] * x[bnd_px_[a]];
-      }
+      const double gx = bnd_px_[a] >= 0 ? bnd_g_[a] * x[bnd_px_[a]] : 0.0;
       rb[a] = gx - hz;
     }
   }
+  return nb_ > 0 ? SubtractNorm(bb, rb, nb_) : 0.0;
+}
+
+double KktSystem::Residual(const Rhs& q, const double* x, const double* zb,
+                           double* r, double* rb) const {
+  // r already holds the reduced matrix times x; add the eliminated rows'
+  // columns and rows of the full unregularised matrix.
+  for (int k = 0; k < nb_; ++k) {
+    if (bnd_px_[k] >= 0) r[bnd_px_[k]] += bnd_g_[k] * zb[k];
+  }
   const double e = SubtractNorm(q.b.data(), r, dim_);
-  return nb_ > 0 ? std::max(e, SubtractNorm(q.bb.data(), rb, nb_)) : e;
+  return nb_ > 0 ? std::max(e, EliminatedRowsResidual(q.bb.data(), x, zb, rb))
+                 : e;
 }
 
 void KktSystem::SolveInPlace(double* v) {
@@ -779,22 +786,30 @@ void KktSystem::SolveRefine(int count) {
         std::min(acceptable_, 1e-6 * std::max(1.0, r.rhs_norm)));
     r.steps = 0;
   }
-  // Without bound rows the residual is one row-wise pass (RowResidual);
-  // with them, the matrix product and the bound rows' terms (Residual).
+  // A pair's residual is one row-wise pass (RowResidual2, the eliminated
+  // rows' columns included) plus the eliminated rows themselves; a single
+  // one the column pass (RowResidual, or Residual with eliminated rows).
   const bool rowwise = nb_ == 0;
+  auto pair_residual = [this](Rhs& a, const double* xa, const double* za,
+                              Rhs& b, const double* xb, const double* zb,
+                              double* ea, double* eb) {
+    RowResidual2(a.b.data(), xa, za, a.r.data(), ea, b.b.data(), xb, zb,
+                 b.r.data(), eb);
+    if (nb_ > 0) {
+      *ea = std::max(*ea,
+                     EliminatedRowsResidual(a.bb.data(), xa, za, a.rb.data()));
+      *eb = std::max(*eb,
+                     EliminatedRowsResidual(b.bb.data(), xb, zb, b.rb.data()));
+    }
+  };
   if (fused) {
     ldl_.Solve2(rhs_[0].x.data(), rhs_[1].x.data());
-    if (rowwise) {
-      RowResidual2(rhs_[0].b.data(), rhs_[0].x.data(), rhs_[0].r.data(),
-                   &rhs_[0].err, rhs_[1].b.data(), rhs_[1].x.data(),
-                   rhs_[1].r.data(), &rhs_[1].err);
-    } else {
-      for (int c = 0; c < count; ++c) {
-        RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
-      }
-      MulUnshifted2(rhs_[0].x.data(), rhs_[0].r.data(), rhs_[1].x.data(),
-                    rhs_[1].r.data());
+    for (int c = 0; c < count; ++c) {
+      RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
     }
+    pair_residual(rhs_[0], rhs_[0].x.data(), rhs_[0].zb.data(), rhs_[1],
+                  rhs_[1].x.data(), rhs_[1].zb.data(), &rhs_[0].err,
+                  &rhs_[1].err);
   } else {
     for (int c = 0; c < count; ++c) {
       Rhs& r = rhs_[c];
@@ -809,7 +824,7 @@ void KktSystem::SolveRefine(int count) {
   }
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
-    if (!rowwise) {
+    if (!rowwise && !fused) {
       r.err = Residual(r, r.x.data(), r.zb.data(), r.r.data(), r.rb.data());
     }
     r.active = r.err > r.tol && options_.refinement_steps > 0;
@@ -840,26 +855,22 @@ void KktSystem::SolveRefine(int count) {
     }
     // r is free once dx holds the candidate; reuse it for its residual.
     double err_rw[2] = {0.0, 0.0};
-    if (rowwise) {
-      if (na == 2) {
-        RowResidual2(act[0]->b.data(), act[0]->dx.data(), act[0]->r.data(),
-                     &err_rw[0], act[1]->b.data(), act[1]->dx.data(),
-                     act[1]->r.data(), &err_rw[1]);
-      } else {
-        err_rw[0] =
-            RowResidual(act[0]->b.data(), act[0]->dx.data(), act[0]->r.data());
-      }
-    } else if (na == 2) {
-      MulUnshifted2(act[0]->dx.data(), act[0]->r.data(), act[1]->dx.data(),
-                    act[1]->r.data());
+    const bool direct = rowwise || na == 2;  // err_rw holds the residuals
+    if (na == 2) {
+      pair_residual(*act[0], act[0]->dx.data(), act[0]->dzb.data(), *act[1],
+                    act[1]->dx.data(), act[1]->dzb.data(), &err_rw[0],
+                    &err_rw[1]);
+    } else if (rowwise) {
+      err_rw[0] =
+          RowResidual(act[0]->b.data(), act[0]->dx.data(), act[0]->r.data());
     } else {
       MulUnshifted(act[0]->dx.data(), act[0]->r.data());
     }
     for (int a = 0; a < na; ++a) {
       Rhs& r = *act[a];
-      const double err_new = rowwise ? err_rw[a]
-                                     : Residual(r, r.dx.data(), r.dzb.data(),
-                                                r.r.data(), r.rb.data());
+      const double err_new = direct ? err_rw[a]
+                                    : Residual(r, r.dx.data(), r.dzb.data(),
+                                               r.r.data(), r.rb.data());
       ++r.steps;
       if (!(err_new < r.err)) {
         // Not better: keep x.

@@ -104,16 +104,15 @@ class KktSystem {
 
  private:
   void MulUnshifted(const double* x, double* y) const;
-  // y1 = K x1 and y2 = K x2 in one pass over the matrix.
-  void MulUnshifted2(const double* x1, double* y1, const double* x2,
-                     double* y2) const;
   // r = b - K x (unregularised, permuted order, no bound rows); returns
-  // ||r||_inf. RowResidual2 does two in one pass over the rows, with the
-  // same bits as MulUnshifted2 followed by the subtractions.
+  // ||r||_inf. RowResidual2 does two in one pass over the rows, each row
+  // summed in MulUnshifted's order (the same bits).
   double RowResidual(const double* b, const double* x, double* r) const;
-  void RowResidual2(const double* b1, const double* x1, double* r1, double* e1,
-                    const double* b2, const double* x2, double* r2,
-                    double* e2) const;
+  // Also adds the eliminated rows' columns (g zb; zb1, zb2 unused without
+  // eliminated rows), in the order Residual() adds them.
+  void RowResidual2(const double* b1, const double* x1, const double* zb1,
+                    double* r1, double* e1, const double* b2, const double* x2,
+                    const double* zb2, double* r2, double* e2) const;
   // One right-hand side in permuted order with its refinement state.
   // Bound rows: bb their right-hand side, zb, rb, dzb their parts of x, r,
   // dx.
@@ -138,6 +137,10 @@ class KktSystem {
   // into (r, rb); returns its inf-norm.
   double Residual(const Rhs& q, const double* x, const double* zb, double* r,
                   double* rb) const;
+  // The eliminated rows of the full unregularised system at (x, zb) against
+  // bb, into rb; returns its inf-norm.
+  double EliminatedRowsResidual(const double* bb, const double* x,
+                                const double* zb, double* rb) const;
 
   Options options_;
   int n_ = 0, p_ = 0, m_ = 0, dim_ = 0;
@@ -177,7 +180,10 @@ class KktSystem {
   // order, and w (indexed from nbounds_) and eta of the last FillCones().
   std::vector<int> soc_condensed_;  // per SOC: condensed index or -1
   std::vector<int> cs_cone_, cs_first_, cs_pair_start_, cs_pair_slots_;
-  std::vector<double> cs_w_, cs_eta_;
+  std::vector<double> cs_w_, cs_e2_, cs_ie2_;  // w, eta^2, eta^-2
+  // Permuted row i of x: eliminated rows eidx_[eptr_[i] .. eptr_[i+1]) have
+  // their nonzero in its column.
+  std::vector<int> eptr_, eidx_;
   std::vector<double> bnd_g_, bnd_h_, bnd_inv_;
   std::vector<double> fvalues_;  // values_ plus the bound contributions
 
