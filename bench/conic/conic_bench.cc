@@ -10,12 +10,14 @@
 //                                      [--static-reg EPS]
 //                                      [--refinement-steps K]
 //                                      [--step-fraction F] [--verbosity V]
-//                                      [--condense-socs]
+//                                      [--condense on|off]
 //
 // --bounds both runs every case twice, with the bound rows eliminated from
-// the KKT matrix (Settings::eliminate_bounds = true, rows marked "[elim]")
-// and without (the default), one after the other, so both are measured under
-// the same load; --bounds on / off runs only one of them.
+// the KKT matrix (Settings::eliminate_bounds = true, the default) and
+// without (rows marked "[no-elim]"), one after the other, so both are
+// measured under the same load; --bounds on / off runs only one of them.
+// --condense off: Settings::condense_socs = false (rows "[no-cond]"); with
+// --bounds off as well, the full KKT matrix.
 //
 // Times are per-thread CPU time (the benchmark machine is shared, so wall
 // time is noisier; both solvers are single-threaded). Ours: Solve() after one
@@ -70,9 +72,9 @@ struct Options {
   double refinement_fraction = -1.0;
   // Per-call times of the KKT kernels instead of whole solves.
   bool kernels = false;
-  // Settings::eliminate_bounds per run: {false} (the default), {true} or
+  // Settings::eliminate_bounds per run: {true} (the default), {false} or
   // {false, true}.
-  std::vector<bool> bounds = {false};
+  std::vector<bool> bounds = {true};
   int expansion_min_dim = 3;  // Settings::soc_expansion_min_dim
   // Settings::static_regularization; negative: the default.
   double static_reg = -1.0;
@@ -80,7 +82,7 @@ struct Options {
   int refinement_steps = -1;
   int verbosity = 0;  // Settings::verbosity (2: one line per iteration)
   double step_fraction = -1.0;  // Settings::step_fraction; negative: default
-  bool condense = false;        // Settings::condense_socs
+  bool condense = true;         // Settings::condense_socs
 };
 
 void Run(const Case& c, const Options& o, bool eliminate_bounds) {
@@ -93,8 +95,8 @@ void Run(const Case& c, const Options& o, bool eliminate_bounds) {
   settings.verbosity = o.verbosity;
   if (o.step_fraction > 0.0) settings.step_fraction = o.step_fraction;
   settings.condense_socs = o.condense;
-  const std::string name = c.name + (eliminate_bounds ? " [elim]" : "") +
-                           (o.condense ? " [cond]" : "");
+  const std::string name = c.name + (eliminate_bounds ? "" : " [no-elim]") +
+                           (o.condense ? "" : " [no-cond]");
   if (o.refinement_fraction >= 0.0) {
     settings.refinement_inexact_fraction = o.refinement_fraction;
   }
@@ -188,8 +190,13 @@ int main(int argc, char** argv) {
       }
     } else if (!std::strcmp(argv[i], "--refinement-steps") && i + 1 < argc) {
       o.refinement_steps = std::atoi(argv[++i]);
-    } else if (!std::strcmp(argv[i], "--condense-socs")) {
-      o.condense = true;
+    } else if (!std::strcmp(argv[i], "--condense") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (v != "on" && v != "off") {
+        std::fprintf(stderr, "--condense takes on or off\n");
+        return 2;
+      }
+      o.condense = v == "on";
     } else if (!std::strcmp(argv[i], "--step-fraction") && i + 1 < argc) {
       o.step_fraction = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--verbosity") && i + 1 < argc) {
@@ -206,7 +213,7 @@ int main(int argc, char** argv) {
                    "[--refinement-fraction F] [--kernels] "
                    "[--bounds on|off|both] [--soc-expansion-min-dim K] "
                    "[--static-reg EPS] [--refinement-steps K] "
-                   "[--step-fraction F] [--verbosity V] [--condense-socs]\n");
+                   "[--step-fraction F] [--verbosity V] [--condense on|off]\n");
       return 2;
     }
   }
@@ -259,12 +266,13 @@ int main(int argc, char** argv) {
         continue;
       }
       for (bool eb : o.bounds) {
-        const bench::KernelTimes k =
-            bench::TimeKernels(c.problem, o.reps, eb, o.expansion_min_dim);
-        std::printf("| %s%s | %d | %ld | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
-                    c.name.c_str(), eb ? " [elim]" : "", k.dim, k.factor_nnz,
-                    k.factor_us, k.solve_us, k.refinements, k.solve2_us,
-                    k.solve_norefine_us);
+        const bench::KernelTimes k = bench::TimeKernels(
+            c.problem, o.reps, eb, o.expansion_min_dim, o.condense);
+        std::printf(
+            "| %s%s%s | %d | %ld | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
+            c.name.c_str(), eb ? "" : " [no-elim]",
+            o.condense ? "" : " [no-cond]", k.dim, k.factor_nnz, k.factor_us,
+            k.solve_us, k.refinements, k.solve2_us, k.solve_norefine_us);
       }
     }
     return 0;

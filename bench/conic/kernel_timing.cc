@@ -33,7 +33,7 @@ double MedianUs(int reps, F&& f) {
 }  // namespace
 
 KernelTimes TimeKernels(const Problem& pr, int reps, bool eliminate_bounds,
-                        int expansion_min_dim) {
+                        int expansion_min_dim, bool condense_socs) {
   const int n = pr.num_variables();
   const int p = static_cast<int>(pr.A.rows());
   const int m = pr.cones.rows();
@@ -57,6 +57,7 @@ KernelTimes TimeKernels(const Problem& pr, int reps, bool eliminate_bounds,
   KktSystem kkt, plain;
   KktSystem::Options opt;
   opt.eliminate_bounds = eliminate_bounds;
+  opt.condense_socs = condense_socs;
   opt.expansion_min_dim = expansion_min_dim;
   if (!kkt.Setup(pu, ahat, p, cones, opt).empty()) return out;
   opt.refinement_steps = 0;

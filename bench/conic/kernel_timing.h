@@ -15,9 +15,10 @@ struct KernelTimes {
   double factor_us = 0, solve_us = 0, solve2_us = 0, solve_norefine_us = 0;
   double refinements = 0;  // steps taken by the refined single solve
 };
-// eliminate_bounds, expansion_min_dim: the KktSystem::Options of that name.
+// eliminate_bounds, expansion_min_dim, condense_socs: the KktSystem::Options
+// of that name.
 KernelTimes TimeKernels(const Problem& problem, int reps,
                         bool eliminate_bounds = false,
-                        int expansion_min_dim = 3);
+                        int expansion_min_dim = 3, bool condense_socs = false);
 
 }  // namespace vertiplan::conic::bench

@@ -34,7 +34,7 @@ struct Info {
   double setup_time_s = 0.0;
   double solve_time_s = 0.0;
   int kkt_dim = 0;              // factored matrix (without eliminated rows)
-  int kkt_eliminated_rows = 0;  // bound rows eliminated from the KKT matrix
+  int kkt_eliminated_rows = 0;  // bound and condensed SOC rows not factored
   long kkt_nnz = 0;             // nonzeros of the KKT upper triangle
   long factor_nnz = 0;          // nonzeros of L (fill)
   std::string kkt_backend;

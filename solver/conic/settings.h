@@ -39,12 +39,8 @@ struct Settings {
   // entry, and its z is recovered from x after the solve; the refinement
   // still drives the residual of the full unregularised system. Same
   // ordering and, in exact arithmetic, the same factor and iterates; a
-  // smaller matrix (OCP 100/4/3: KKT dimension 2087 -> 1691). Default false:
-  // the gain is small (minimum degree already eliminates these rows first;
-  // measured 2-5 % on the KKT kernels, docs/conic.md), and the roundoff
-  // change flips two RCAM subproblem dumps (sub_10_it19, sub_19_it42) that
-  // are as sensitive to a 1e-9 relative change of static_regularization.
-  bool eliminate_bounds = false;
+  // smaller matrix (OCP 100/4/3: KKT dimension 2087 -> 1691).
+  bool eliminate_bounds = true;
   // Second-order cones whose t-row is constant (no variable: ||G_u x - h_u||
   // <= h_t, e.g. a bound on a control's magnitude) and whose other rows have
   // at most one nonzero each, in distinct columns, leave the factored matrix:
@@ -52,8 +48,9 @@ struct Settings {
   // to the columns' block (on the u rows a sum of positive terms, no
   // cancellation), z is recovered after the solve, and the refinement drives
   // the residual of the full system as with eliminate_bounds. OCP 100/4/3:
-  // KKT dimension 2087 -> 1493. Default false (see docs/conic.md).
-  bool condense_socs = false;
+  // KKT dimension 1691 -> 1097 with the bounds eliminated, 12 % faster than
+  // the full KKT, same iterations on every benchmark case (docs/conic.md).
+  bool condense_socs = true;
   // Refinement stops when the residual is below abs + rel * ||rhs||_inf.
   double refinement_abs_tol = 1e-12;
   double refinement_rel_tol = 1e-13;

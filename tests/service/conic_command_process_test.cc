@@ -49,16 +49,19 @@ TEST(ConicCommand, SolvesAFileToItsReferenceObjective) {
   EXPECT_NEAR(r.out["objective"].get<double>(), ref, 1e-6 * std::abs(ref));
   EXPECT_GT(r.out["iterations"].get<int>(), 0);
   EXPECT_LT(r.out["primal_residual"].get<double>(), 1e-7);
-  EXPECT_EQ(r.out["kkt_eliminated_rows"].get<int>(), 0);
+  // HS21's variable bounds are single-entry orthant rows: eliminated by
+  // default.
+  EXPECT_GT(r.out["kkt_eliminated_rows"].get<int>(), 0);
 }
 
 TEST(ConicCommand, SettingsReachTheSolver) {
-  // HS21's variable bounds are single-entry orthant rows: eliminated from
-  // the KKT matrix when asked, with the same optimum.
-  const CommandRun plain = Conic(kHs21);
-  const CommandRun elim = Conic(kHs21, R"({"eliminate_bounds": true})");
-  ASSERT_EQ(elim.exit_code, 0);
-  EXPECT_EQ(elim.out["status"], "solved");
+  // Without the bound elimination (a default) the bound rows stay in the
+  // KKT matrix, with the same optimum.
+  const CommandRun elim = Conic(kHs21);
+  const CommandRun plain = Conic(kHs21, R"({"eliminate_bounds": false})");
+  ASSERT_EQ(plain.exit_code, 0);
+  EXPECT_EQ(plain.out["status"], "solved");
+  EXPECT_EQ(plain.out["kkt_eliminated_rows"].get<int>(), 0);
   EXPECT_GT(elim.out["kkt_eliminated_rows"].get<int>(), 0);
   EXPECT_LT(elim.out["kkt_dim"].get<int>(), plain.out["kkt_dim"].get<int>());
   EXPECT_NEAR(elim.out["objective"].get<double>(),
