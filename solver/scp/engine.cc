@@ -10,6 +10,7 @@
 #include "solver/conic/solver.h"
 #include "solver/scp/stop_request.h"
 #include "solver/scp/subproblem.h"
+#include "solver/scp/subproblem_accuracy.h"
 
 namespace vertiplan::scp {
 namespace {
@@ -155,9 +156,38 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   forms[0].emplace(tr, options, ladder[0]);
   Subproblem* sub = &*forms[0];
   int form = 0;
-  if (control.should_cancel) {
-    for (conic::Solver& s : solvers) s.SetCancelCallback(control.should_cancel);
+  // Polled by the conic solver once per interior-point iteration: the
+  // caller's cancellation, then the loop's own early stops
+  // (subproblem_accuracy.h): an inexact subproblem that meets its loose
+  // tolerance, and a form without slacks that turns out nearly infeasible.
+  enum class EarlyStop { kNone, kCaller, kInexact, kNearlyInfeasible };
+  EarlyStop early = EarlyStop::kNone;
+  double loose = 0.0;  // this subproblem's inexact tolerance (0: none)
+  for (int f = 0; f < num_forms; ++f) {
+    const bool has_next = f + 1 < num_forms;
+    solvers[f].SetCancelCallback([&, f, has_next] {
+      if (control.should_cancel && control.should_cancel()) {
+        early = EarlyStop::kCaller;
+        return true;
+      }
+      const std::vector<conic::IterationRecord>& h = solvers[f].info().history;
+      if (h.empty()) return false;
+      if (loose > 0.0 && MeetsTolerance(h.back(), loose)) {
+        early = EarlyStop::kInexact;
+        return true;
+      }
+      if (has_next && options.nearly_infeasible_min_iterations > 0 &&
+          NearlyInfeasible(h, settings[f].tol_feas,
+                           options.nearly_infeasible_min_iterations)) {
+        early = EarlyStop::kNearlyInfeasible;
+        return true;
+      }
+      return false;
+    });
   }
+  // Set after an inexact step that met the convergence test: the next
+  // subproblem is solved in full, and convergence judged on it.
+  bool force_accurate = false;
 
   Eigen::VectorXd zbar = z0;
   Eigen::VectorXd zc(z0.size());
@@ -263,12 +293,29 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       solver.UpdateConeRhs(qp.h);
       res.timings.conic_setup_s += Seconds(t0, Clock::now());
     }
+    early = EarlyStop::kNone;
+    loose =
+        robust && !force_accurate ? InexactTolerance(options, maxdef_bar) : 0.0;
+    force_accurate = false;
     t0 = Clock::now();
     st = solver.Solve();
     rec.subproblem_time_s = Seconds(t0, Clock::now());
+    if (st == conic::Status::kCancelled) {
+      if (early == EarlyStop::kInexact) {
+        st = conic::Status::kSolved;  // to the loose tolerance asked for
+        rec.subproblem_tolerance = loose;
+      } else if (early == EarlyStop::kNearlyInfeasible) {
+        st = conic::Status::kUnsolved;  // no verdict: the next form decides
+        rec.subproblem_abandoned = true;
+      }
+    }
+    const bool accurate = rec.subproblem_tolerance == 0.0;
     res.timings.conic_solve_s += rec.subproblem_time_s;
     rec.subproblem_status = st;
     rec.subproblem_iterations = solver.info().iterations;
+    rec.subproblem_kkt_dim = solver.info().kkt_dim;
+    rec.subproblem_kkt_nnz = solver.info().kkt_nnz;
+    rec.subproblem_factor_nnz = solver.info().factor_nnz;
     res.iterations = it;
 
     // Virtual control on demand: a hard subproblem that is not cleanly
@@ -336,19 +383,27 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
                                          std::max(1.0, std::abs(merit_bar));
       rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
       converged = rec.accepted && defect_ok && (step_ok || flat);
+      if (converged && !accurate) {
+        // Judged again on a subproblem solved in full, from this step.
+        converged = false;
+        force_accurate = true;
+      }
       // The model value is only as exact as the conic solve: an increase
       // within its gap tolerance is noise, not a reference off the convex
       // constraints.
+      const double gap_abs =
+          accurate ? options.conic.tol_gap_abs : rec.subproblem_tolerance;
+      const double gap_rel =
+          accurate ? options.conic.tol_gap_rel : rec.subproblem_tolerance;
       const double noise =
-          10.0 * (options.conic.tol_gap_abs +
-                  options.conic.tol_gap_rel * std::max(1.0, std::abs(model)));
+          10.0 * (gap_abs + gap_rel * std::max(1.0, std::abs(model)));
       if (predicted < -std::max(tiny, noise)) {
         // The reference violates the convex constraints (e.g. a guess off
         // its boundary conditions): any subproblem solution is progress.
         rec.accepted = true;
         rec.rho = 1.0;
         converged = false;
-      } else if (!rec.accepted && flat &&
+      } else if (!rec.accepted && flat && accurate &&
                  maxdef_bar <= options.defect_tolerance) {
         // The model sees no decrease left at the reference: stop there.
         converged = true;

@@ -78,6 +78,16 @@ std::string Options::Validate(int num_phases) const {
   if (!(stall_tolerance >= 0)) {
     return bad("stall_tolerance", stall_tolerance, ">= 0");
   }
+  if (!(inexact_defect_fraction >= 0)) {
+    return bad("inexact_defect_fraction", inexact_defect_fraction, ">= 0");
+  }
+  if (!(inexact_max_tolerance > 0 && inexact_max_tolerance <= 1e-2)) {
+    return bad("inexact_max_tolerance", inexact_max_tolerance, "in (0, 1e-2]");
+  }
+  if (nearly_infeasible_min_iterations < 0) {
+    return bad("nearly_infeasible_min_iterations",
+               nearly_infeasible_min_iterations, ">= 0");
+  }
   if (!(cost_scale >= 0)) return bad("cost_scale", cost_scale, ">= 0");
   return conic.Validate();
 }

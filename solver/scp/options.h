@@ -91,6 +91,32 @@ struct Options {
   bool virtual_control_on_demand = true;
   bool path_slack_on_demand = true;
 
+  // Inexact subproblems (robust mode): while the reference is far from
+  // feasible its step is judged on a nonlinear defect (the step's own
+  // second-order error) far above what the last interior-point iterations
+  // refine, so such a subproblem is solved only to
+  //   tol = min(inexact_max_tolerance, inexact_defect_fraction * d),
+  // d the reference's max scaled defect, on the relative primal and dual
+  // residuals and the gap (relative to the objective), when tol is looser
+  // than `conic`'s tolerances (subproblem_accuracy.h). Convergence is only
+  // ever declared on a subproblem solved to `conic`'s tolerances: an
+  // inexact step that would converge is taken and the next subproblem,
+  // about a reference within defect_tolerance, is solved in full.
+  // inexact_defect_fraction = 0 disables it. The defaults keep the four
+  // cruise/descent regression objectives within 1.1e-7 (relative) of the
+  // exact loop's; looser ones (1e-4) saved more interior-point iterations
+  // but moved the end point in the flat valley along the transition time by
+  // up to 2e-5 (docs/scp.md, "Inexact subproblems").
+  double inexact_defect_fraction = 1e-3;
+  double inexact_max_tolerance = 1e-5;
+  // Slacks on demand: a subproblem of a form without slacks whose
+  // interior-point iterates show it nearly infeasible (primal residual
+  // stalled or growing above tol_feas while complementarity converges; see
+  // NearlyInfeasible()) is given up after at least this many iterations and
+  // the next form takes over at once, as it would after the 40-iteration
+  // limit. 0 disables it.
+  int nearly_infeasible_min_iterations = 8;
+
   // Cost scale of the subproblem objective; 0: |cost of the first reference|.
   double cost_scale = 0.0;
 

@@ -67,8 +67,19 @@ struct IterationRecord {
   bool soft_path_rows = false;
   conic::Status subproblem_status = conic::Status::kUnsolved;
   int subproblem_iterations = 0;
+  // Robust mode: the loose tolerance an inexact subproblem was stopped at
+  // (Options::inexact_defect_fraction; 0: solved to the conic settings), and
+  // whether a form without slacks was given up as nearly infeasible
+  // (Options::nearly_infeasible_min_iterations; status then kUnsolved).
+  double subproblem_tolerance = 0.0;
+  bool subproblem_abandoned = false;
   double subproblem_time_s = 0.0;
   double assemble_time_s = 0.0;
+  // Size of the subproblem's factored KKT matrix (its upper triangle's
+  // nonzeros, and those of its LDL' factor).
+  int subproblem_kkt_dim = 0;
+  long subproblem_kkt_nnz = 0;
+  long subproblem_factor_nnz = 0;
 };
 
 struct Timings {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "solver/missions/cruise_descent_solve.h"
@@ -73,6 +74,10 @@ TEST_P(RobustRegression, ConvergesCertifiedWithTheReferenceObjective) {
   EXPECT_LT(out.terminal_velocity_error_mps, 0.1);
   EXPECT_LE(out.certificate.max_bound_violation_rel, 1e-6);
   EXPECT_TRUE(out.relaxation_lossless) << out.relaxation_gap;
+  // Convergence is judged on a subproblem solved to the conic tolerances,
+  // not on an inexact one.
+  EXPECT_EQ(out.scp.history.back().subproblem_tolerance, 0.0);
+  EXPECT_EQ(out.scp.history.back().subproblem_status, conic::Status::kSolved);
   // The trapezoidal integral of T^2 is twice the cost for Problem 5, and
   // equal to it up to the relaxation gap for Problem 4.
   EXPECT_NEAR(out.thrust_squared_integral / (2.0 * out.scp.cost), 1.0, 1e-6);
@@ -155,14 +160,124 @@ TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
 // slacks on demand (docs/scp.md, "Benchmark"); its objective now stops
 // 1.6e-6 (relative) above the previous reference 4.217216838e9, scenario 2's
 // 7e-7 below 4.198324777e9: the valley along the transition time is flat and
-// where the loop stops in it depends on the radius history.
+// where the loop stops in it depends on the radius history. The inexact
+// early subproblems (Options::inexact_defect_fraction) left these
+// objectives within 1.1e-7 and took one iteration off the Problem 4 runs
+// (12 -> 11 and 16 -> 15: no hard subproblem that needs the next form).
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
         Reference{1, Convexification::kQuadratic, 4.217223716e9, 11},
-        Reference{1, Convexification::kRelaxed, 4.217223326e9, 12},
+        Reference{1, Convexification::kRelaxed, 4.217223326e9, 11},
         Reference{2, Convexification::kQuadratic, 4.198321728e9, 16},
-        Reference{2, Convexification::kRelaxed, 4.198322056e9, 16}));
+        Reference{2, Convexification::kRelaxed, 4.198322056e9, 15}));
+
+// The robust SCP's options as SolveCruiseDescent() sets them.
+scp::Options RobustOptions(const CruiseDescentSetup& s) {
+  scp::Options o;
+  o.trust_region_state = s.trust_region_state;
+  o.trust_region_duration = s.trust_region_duration;
+  o.tolerance_state = s.tolerance_state;
+  o.tolerance_duration = s.tolerance_duration;
+  return o;
+}
+
+int InteriorPointIterations(const scp::Result& r) {
+  int n = 0;
+  for (const scp::IterationRecord& h : r.history) n += h.subproblem_iterations;
+  return n;
+}
+
+// Scenario 2's hard subproblem at iteration 13 is nearly infeasible (its
+// primal residual stalls at 3.7e-8): given up as soon as its interior-point
+// iterates show it, the run takes the same path as when the solve runs to
+// its 40-iteration limit (the same forms, steps and objective), with fewer
+// interior-point iterations.
+TEST(CruiseDescent, NearlyInfeasibleHardFormIsGivenUpOnTheSamePath) {
+  const CruiseDescentSetup s =
+      BuildCruiseDescent(Spec(2, Convexification::kQuadratic));
+  // The transcription keeps a reference to the problem.
+  const ocp::MultiPhaseProblem p =
+      WithoutImpliedControlBounds(s.problem, false);
+  transcription::FirstOrderHold tr(p, s.mesh);
+  scp::Options o = RobustOptions(s);
+  o.inexact_defect_fraction = 0.0;  // this test is about the form switch
+  const scp::Result early = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+  o.nearly_infeasible_min_iterations = 0;
+  const scp::Result late = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+  ASSERT_EQ(early.status, scp::Status::kConverged) << early.message;
+  ASSERT_EQ(late.status, scp::Status::kConverged) << late.message;
+  ASSERT_EQ(early.history.size(), late.history.size());
+  int abandoned = 0;
+  for (size_t k = 0; k < early.history.size(); ++k) {
+    const scp::IterationRecord& a = early.history[k];
+    const scp::IterationRecord& b = late.history[k];
+    EXPECT_EQ(a.accepted, b.accepted) << "iteration " << a.iteration;
+    EXPECT_EQ(a.soft_path_rows, b.soft_path_rows)
+        << "iteration " << a.iteration;
+    EXPECT_FALSE(b.subproblem_abandoned);
+    if (a.subproblem_abandoned) {
+      ++abandoned;
+      EXPECT_FALSE(a.soft_path_rows);
+      EXPECT_EQ(a.subproblem_status, conic::Status::kUnsolved);
+      EXPECT_NE(b.subproblem_status, conic::Status::kSolved);
+      EXPECT_LT(a.subproblem_iterations, b.subproblem_iterations);
+    } else {
+      EXPECT_EQ(a.subproblem_iterations, b.subproblem_iterations);
+    }
+  }
+  EXPECT_EQ(abandoned, 1);
+  EXPECT_NEAR(early.cost / late.cost, 1.0, 1e-12);
+  EXPECT_LT(InteriorPointIterations(early), InteriorPointIterations(late));
+}
+
+// Inexact subproblems: only while the reference is far from feasible, at
+// min(1e-5, 1e-3 x its max scaled defect); the run converges on a subproblem
+// solved in full, to the objective of the loop that solves every subproblem
+// in full (within 2e-6; measured 8e-8), with fewer interior-point
+// iterations.
+TEST(CruiseDescent, InexactSubproblemsEarlyOnlyAndConvergedOnAnExactOne) {
+  const CruiseDescentSetup s =
+      BuildCruiseDescent(Spec(1, Convexification::kQuadratic));
+  // The transcription keeps a reference to the problem.
+  const ocp::MultiPhaseProblem p =
+      WithoutImpliedControlBounds(s.problem, false);
+  transcription::FirstOrderHold tr(p, s.mesh);
+  scp::Options o = RobustOptions(s);
+  const scp::Result r = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+  scp::Options exact = o;
+  exact.inexact_defect_fraction = 0.0;
+  const scp::Result r0 = scp::Solve(tr, tr.FromTrajectory(s.guess), exact);
+  ASSERT_EQ(r.status, scp::Status::kConverged) << r.message;
+  ASSERT_EQ(r0.status, scp::Status::kConverged) << r0.message;
+  int inexact = 0;
+  double reference_defect = -1.0;  // the guess's is not in the history
+  for (const scp::IterationRecord& h : r.history) {
+    EXPECT_TRUE(conic::IsSolved(h.subproblem_status)) << h.iteration;
+    if (h.subproblem_tolerance > 0.0) ++inexact;
+    if (reference_defect >= 0.0) {
+      const double expected = std::min(1e-5, 1e-3 * reference_defect);
+      if (expected > 1e-8) {
+        // The loose test or the conic's own one, whichever came first.
+        EXPECT_TRUE(h.subproblem_tolerance == expected ||
+                    h.subproblem_tolerance == 0.0)
+            << h.iteration;
+      } else {
+        EXPECT_EQ(h.subproblem_tolerance, 0.0) << h.iteration;
+      }
+    }
+    if (h.accepted) reference_defect = h.max_defect;
+  }
+  EXPECT_GE(inexact, 3);
+  EXPECT_EQ(r.history.back().subproblem_tolerance, 0.0);
+  EXPECT_EQ(r.history.back().subproblem_status, conic::Status::kSolved);
+  EXPECT_LT(r.max_defect, o.defect_tolerance);
+  EXPECT_NEAR(r.cost / r0.cost, 1.0, 2e-6);
+  EXPECT_LT(InteriorPointIterations(r), InteriorPointIterations(r0));
+  for (const scp::IterationRecord& h : r0.history) {
+    EXPECT_EQ(h.subproblem_tolerance, 0.0);
+  }
+}
 
 // A mission the vehicle cannot fly: 4 % lighter, so at the 6 deg pitch limit
 // its sustainable cruise speed (sqrt(tan(6 deg) m g / (rho C_D S_x / 2)),

@@ -1,2 +1,2 @@
-vertiplan_add_gtest(NAME scp_engine_test SOURCES scp_test.cc
+vertiplan_add_gtest(NAME scp_engine_test SOURCES scp_test.cc subproblem_accuracy_test.cc
   LIBS vertiplan_solver)
