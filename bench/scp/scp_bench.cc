@@ -35,12 +35,13 @@ vertiplan::scp::Options EngineOptions(
 }
 
 void Run(benchmark::State& state, int scenario, Convexification conv,
-         vertiplan::scp::Mode mode) {
+         vertiplan::scp::Mode mode, bool exact_subproblems = false) {
   CruiseDescentSpec spec = scenario == 1 ? CruiseDescentSpec::Scenario1()
                                          : CruiseDescentSpec::Scenario2();
   spec.convexification = conv;
   CruiseDescentSolveOptions opt;
   opt.mode = mode;
+  opt.exact_subproblems = exact_subproblems;
   if (mode == vertiplan::scp::Mode::kPaper) opt.max_iterations = 30;
   double assemble = 0, setup = 0, solve = 0, eval = 0, scp_total = 0;
   int iterations = 0, ipm = 0;
@@ -83,6 +84,20 @@ void BM_Scenario2Quadratic(benchmark::State& s) {
 void BM_Scenario2Relaxed(benchmark::State& s) {
   Run(s, 2, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust);
 }
+// In-run baselines: every subproblem solved in full, hard subproblems run to
+// their iteration limit (the loop before the inexact subproblems).
+void BM_Scenario1QuadraticExact(benchmark::State& s) {
+  Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kRobust, true);
+}
+void BM_Scenario1RelaxedExact(benchmark::State& s) {
+  Run(s, 1, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust, true);
+}
+void BM_Scenario2QuadraticExact(benchmark::State& s) {
+  Run(s, 2, Convexification::kQuadratic, vertiplan::scp::Mode::kRobust, true);
+}
+void BM_Scenario2RelaxedExact(benchmark::State& s) {
+  Run(s, 2, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust, true);
+}
 void BM_Scenario1QuadraticPaper30(benchmark::State& s) {
   Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kPaper);
 }
@@ -105,6 +120,8 @@ void RunWithOptions(benchmark::State& state, bool previous) {
   o.path_slack_on_demand = false;
   o.rejection_exponent = 0.0;
   o.min_radius_factor = 1e-4;
+  o.inexact_defect_fraction = 0.0;
+  o.nearly_infeasible_min_iterations = 0;
   if (previous) {
     fo.ctcs_root = false;
     fo.ctcs_margin_fraction = 0.0;
@@ -145,9 +162,21 @@ BENCHMARK(BM_Scenario1QuadraticPreviousDefaults)
 BENCHMARK(BM_Scenario1QuadraticMainDefaults)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+BENCHMARK(BM_Scenario1QuadraticExact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario1Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scenario1RelaxedExact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario1Relaxed)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scenario2QuadraticExact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario2Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scenario2RelaxedExact)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario2Relaxed)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Scenario1QuadraticPaper30)
     ->Unit(benchmark::kMillisecond)

@@ -2,7 +2,16 @@
 // default): the subproblem form, radius, ratio, conic status, interior-point
 // iterations, conic time and KKT size, then the totals. A measurement aid for
 // docs/scp.md ("Where the time goes").
-//   ./build/test/bench/scp/scp_trace [scenario 1|2] [p5|p4] [robust|paper]
+//   ./build/test/bench/scp/scp_trace [scenario 1|2] [p5|p4]
+//       [robust|exact|paper] [radius factor]
+//       [altitude factor speed factor mass factor]
+// The factors perturb the mission as `vertiplan study monte-carlo` does
+// (initial altitude, the level cruise and z_max with it; initial speed;
+// mass).
+// exact: robust with every subproblem solved in full
+// (CruiseDescentSolveOptions::exact_subproblems). SCP_TRACE_CONIC=1 in the
+// environment adds the conic solver's per-iteration lines on stderr.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,14 +23,27 @@ int main(int argc, char** argv) {
   using vertiplan::missions::Convexification;
   const int scenario = argc > 1 ? std::atoi(argv[1]) : 1;
   const bool relaxed = argc > 2 && std::strcmp(argv[2], "p4") == 0;
-  const bool paper = argc > 3 && std::strcmp(argv[3], "paper") == 0;
-  if (scenario != 1 && scenario != 2) {
-    std::fprintf(stderr, "usage: scp_trace [1|2] [p5|p4] [robust|paper]\n");
+  const std::string mode = argc > 3 ? argv[3] : "robust";
+  const double radius = argc > 4 ? std::atof(argv[4]) : 1.0;
+  if ((scenario != 1 && scenario != 2) ||
+      (mode != "robust" && mode != "exact" && mode != "paper") ||
+      !(radius > 0)) {
+    std::fprintf(stderr,
+                 "usage: scp_trace [1|2] [p5|p4] [robust|exact|paper] "
+                 "[radius factor]\n");
     return 2;
   }
+  const bool paper = mode == "paper";
   vertiplan::missions::CruiseDescentSpec spec =
       scenario == 1 ? vertiplan::missions::CruiseDescentSpec::Scenario1()
                     : vertiplan::missions::CruiseDescentSpec::Scenario2();
+  if (argc > 7) {
+    spec.initial_state[1] *= std::atof(argv[5]);
+    spec.tod_z_m = spec.initial_state[1];
+    spec.z_max_m = std::max(spec.z_max_m, spec.initial_state[1]);
+    spec.initial_state[2] *= std::atof(argv[6]);
+    spec.vehicle.mass_kg *= std::atof(argv[7]);
+  }
   spec.convexification =
       relaxed ? Convexification::kRelaxed : Convexification::kQuadratic;
   vertiplan::missions::CruiseDescentSolveOptions opt;
@@ -29,7 +51,8 @@ int main(int argc, char** argv) {
     opt.mode = vertiplan::scp::Mode::kPaper;
     opt.max_iterations = 30;
   }
-  // Per interior-point iteration lines on stderr.
+  opt.exact_subproblems = mode == "exact";
+  opt.radius_factor = radius;
   if (std::getenv("SCP_TRACE_CONIC")) opt.conic.verbosity = 2;
   const auto out = vertiplan::missions::SolveCruiseDescent(spec, opt);
   std::printf(

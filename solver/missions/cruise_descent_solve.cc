@@ -82,6 +82,10 @@ CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
     for (auto& t : so.tolerance_duration) t = *opt.tolerance;
   }
   so.conic = opt.conic;
+  if (opt.exact_subproblems) {
+    so.inexact_defect_fraction = 0.0;
+    so.nearly_infeasible_min_iterations = 0;
+  }
   scp::Control ctl = control;
   if (relaxed && !ctl.diagnostic) {
     ctl.diagnostic = [&](const Eigen::VectorXd& z) {

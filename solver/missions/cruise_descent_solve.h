@@ -24,6 +24,11 @@ struct CruiseDescentSolveOptions {
   // (m, m/s, s); else the paper's epsilon.
   std::optional<double> tolerance;
   conic::Settings conic;
+  // Robust mode: solve every subproblem to `conic`'s tolerances and let a
+  // hard subproblem run to its iteration limit (scp::Options
+  // inexact_defect_fraction = 0, nearly_infeasible_min_iterations = 0): the
+  // loop as it was before those, for comparison. Default false.
+  bool exact_subproblems = false;
   // A converged plan of a similar request (same phases), re-meshed and
   // rescaled onto this one as the initial guess (solver/guess/remesh.h).
   const ocp::Trajectory* warm_start = nullptr;

@@ -294,8 +294,11 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       res.timings.conic_setup_s += Seconds(t0, Clock::now());
     }
     early = EarlyStop::kNone;
-    loose =
-        robust && !force_accurate ? InexactTolerance(options, maxdef_bar) : 0.0;
+    // Only without slacks: a form with them runs because a hard subproblem
+    // failed, and its penalty merit decides the infeasibility verdict.
+    loose = robust && !force_accurate && !sub->virtual_control()
+                ? InexactTolerance(options, maxdef_bar)
+                : 0.0;
     force_accurate = false;
     t0 = Clock::now();
     st = solver.Solve();

@@ -98,17 +98,23 @@ struct Options {
   //   tol = min(inexact_max_tolerance, inexact_defect_fraction * d),
   // d the reference's max scaled defect, on the relative primal and dual
   // residuals and the gap (relative to the objective), when tol is looser
-  // than `conic`'s tolerances (subproblem_accuracy.h). Convergence is only
+  // than `conic`'s tolerances (subproblem_accuracy.h), and only in a form
+  // without slacks (with them, the loop is past a failed hard subproblem
+  // and the penalty merit decides the infeasibility verdict: at 3 % of the
+  // trust region, inexact soft subproblems kept a false infeasible verdict
+  // from the stall test and ran to the iteration limit). Convergence is only
   // ever declared on a subproblem solved to `conic`'s tolerances: an
   // inexact step that would converge is taken and the next subproblem,
   // about a reference within defect_tolerance, is solved in full.
   // inexact_defect_fraction = 0 disables it. The defaults keep the four
-  // cruise/descent regression objectives within 1.1e-7 (relative) of the
-  // exact loop's; looser ones (1e-4) saved more interior-point iterations
-  // but moved the end point in the flat valley along the transition time by
-  // up to 2e-5 (docs/scp.md, "Inexact subproblems").
+  // cruise/descent regression objectives within 1e-7 (relative) of the
+  // exact loop's and every seeded Monte Carlo run's verdict; looser ones
+  // saved more interior-point iterations but moved the end point in the
+  // flat valley along the transition time by up to 2e-5, and at 1e-5 an
+  // edge-of-envelope run no longer converged (docs/scp.md, "Inexact
+  // subproblems").
   double inexact_defect_fraction = 1e-3;
-  double inexact_max_tolerance = 1e-5;
+  double inexact_max_tolerance = 1e-6;
   // Slacks on demand: a subproblem of a form without slacks whose
   // interior-point iterates show it nearly infeasible (primal residual
   // stalled or growing above tol_feas while complementarity converges; see

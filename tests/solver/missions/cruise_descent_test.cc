@@ -162,13 +162,13 @@ TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
 // 7e-7 below 4.198324777e9: the valley along the transition time is flat and
 // where the loop stops in it depends on the radius history. The inexact
 // early subproblems (Options::inexact_defect_fraction) left these
-// objectives within 1.1e-7 and took one iteration off the Problem 4 runs
-// (12 -> 11 and 16 -> 15: no hard subproblem that needs the next form).
+// objectives within 1e-7 and took one iteration off scenario 2, Problem 4
+// (16 -> 15).
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
         Reference{1, Convexification::kQuadratic, 4.217223716e9, 11},
-        Reference{1, Convexification::kRelaxed, 4.217223326e9, 11},
+        Reference{1, Convexification::kRelaxed, 4.217223326e9, 12},
         Reference{2, Convexification::kQuadratic, 4.198321728e9, 16},
         Reference{2, Convexification::kRelaxed, 4.198322056e9, 15}));
 
@@ -232,9 +232,9 @@ TEST(CruiseDescent, NearlyInfeasibleHardFormIsGivenUpOnTheSamePath) {
 }
 
 // Inexact subproblems: only while the reference is far from feasible, at
-// min(1e-5, 1e-3 x its max scaled defect); the run converges on a subproblem
+// min(1e-6, 1e-3 x its max scaled defect); the run converges on a subproblem
 // solved in full, to the objective of the loop that solves every subproblem
-// in full (within 2e-6; measured 8e-8), with fewer interior-point
+// in full (within 2e-6; measured 9e-8), with fewer interior-point
 // iterations.
 TEST(CruiseDescent, InexactSubproblemsEarlyOnlyAndConvergedOnAnExactOne) {
   const CruiseDescentSetup s =
@@ -256,7 +256,9 @@ TEST(CruiseDescent, InexactSubproblemsEarlyOnlyAndConvergedOnAnExactOne) {
     EXPECT_TRUE(conic::IsSolved(h.subproblem_status)) << h.iteration;
     if (h.subproblem_tolerance > 0.0) ++inexact;
     if (reference_defect >= 0.0) {
-      const double expected = std::min(1e-5, 1e-3 * reference_defect);
+      const double expected =
+          std::min(o.inexact_max_tolerance,
+                   o.inexact_defect_fraction * reference_defect);
       if (expected > 1e-8) {
         // The loose test or the conic's own one, whichever came first.
         EXPECT_TRUE(h.subproblem_tolerance == expected ||

@@ -40,7 +40,9 @@ int FirstFiring(const std::vector<conic::IterationRecord>& h) {
 }
 
 TEST(SubproblemAccuracy, InexactToleranceFollowsTheReferenceDefect) {
-  Options o;  // defaults: fraction 1e-3, at most 1e-5, conic tolerances 1e-8
+  Options o;  // conic tolerances 1e-8
+  o.inexact_defect_fraction = 1e-3;
+  o.inexact_max_tolerance = 1e-5;
   EXPECT_DOUBLE_EQ(InexactTolerance(o, 0.33), 1e-5);  // capped
   EXPECT_DOUBLE_EQ(InexactTolerance(o, 4e-3), 4e-6);  // fraction * defect
   EXPECT_DOUBLE_EQ(InexactTolerance(o, 2e-5), 2e-8);  // still looser
@@ -48,7 +50,7 @@ TEST(SubproblemAccuracy, InexactToleranceFollowsTheReferenceDefect) {
   EXPECT_EQ(InexactTolerance(o, 1e-9), 0.0);  // near convergence: in full
   o.conic.tol_feas = 1e-6;                    // looser conic settings win
   EXPECT_EQ(InexactTolerance(o, 4e-4), 0.0);
-  o = Options{};
+  o.conic = conic::Settings{};
   o.inexact_defect_fraction = 0.0;  // disabled
   EXPECT_EQ(InexactTolerance(o, 0.33), 0.0);
 }
