@@ -71,6 +71,12 @@ int main(int argc, char** argv) {
         h.subproblem_kkt_dim, h.subproblem_kkt_nnz, h.subproblem_factor_nnz,
         h.subproblem_tolerance, h.subproblem_abandoned);
   }
+  std::printf(
+      "t at TOD %.1f s, terminal error %.2g m %.2g m/s, max bound violation "
+      "(rel) %.2g, relaxation gap %.2g\n",
+      out.transition_time_s, out.terminal_position_error_m,
+      out.terminal_velocity_error_mps, out.certificate.max_bound_violation_rel,
+      out.relaxation_gap);
   const auto& t = out.scp.timings;
   std::printf(
       "status %s (%s), cost %.10e, certified %d, iterations %d, ipm %d\n"
