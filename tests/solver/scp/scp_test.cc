@@ -86,6 +86,55 @@ TEST(Scp, LinearDynamicsConvergeAfterOneSubproblemRobustFoh) {
   SolvesLinearProblemInOneStep<transcription::FirstOrderHold>(Mode::kRobust, 5);
 }
 
+// Inexact subproblems on a convex problem from a guess with defects (the
+// position ramps with zero velocity): the loose first steps are taken, the
+// run ends on a subproblem solved in full, at the optimum of the loop that
+// solves every subproblem in full.
+TEST(Scp, InexactSubproblemsEndOnAFullSolveAtTheSameOptimum) {
+  const auto prob = DoubleIntegrator();
+  transcription::FirstOrderHold tr(prob, transcription::Mesh::Uniform({20}));
+  const auto& lay = tr.layout();
+  VectorXd z0 = VectorXd::Zero(tr.num_variables());
+  z0[lay.duration(0)] = 1.0;
+  for (int k = 0; k < lay.num_nodes(0); ++k) {
+    z0[lay.state(0, k)] = tr.mesh().tau[0][k];
+  }
+  Options o = LooseOptions(Mode::kRobust);
+  o.inexact_defect_fraction = 1.0;
+  o.inexact_max_tolerance = 1e-2;
+  const Result r = Solve(tr, z0, o);
+  Options exact = o;
+  exact.inexact_defect_fraction = 0.0;
+  const Result r0 = Solve(tr, z0, exact);
+  ASSERT_EQ(r.status, Status::kConverged) << r.message;
+  ASSERT_EQ(r0.status, Status::kConverged) << r0.message;
+  EXPECT_GT(r.history.front().subproblem_tolerance, 0.0);
+  EXPECT_EQ(r.history.back().subproblem_tolerance, 0.0);
+  for (const IterationRecord& h : r0.history) {
+    EXPECT_EQ(h.subproblem_tolerance, 0.0);
+  }
+  EXPECT_NEAR(r.cost / r0.cost, 1.0, 1e-6);
+  EXPECT_NEAR(r.cost, 6.0, 0.1);  // 1/2 int (6 - 12t)^2 dt = 6
+  EXPECT_LT(r.max_defect, 1e-7);
+  // With a stopping test (65) that any step meets, the exact loop stops
+  // after its first subproblem; the inexact one takes that step but judges
+  // convergence on the next subproblem, solved in full.
+  for (Options* p : {&o, &exact}) {
+    p->tolerance_state = {VectorXd::Constant(2, 1e3)};
+    p->tolerance_duration = {1e3};
+  }
+  const Result a = Solve(tr, z0, o);
+  const Result a0 = Solve(tr, z0, exact);
+  ASSERT_EQ(a.status, Status::kConverged) << a.message;
+  ASSERT_EQ(a0.status, Status::kConverged) << a0.message;
+  EXPECT_EQ(a0.iterations, 1);
+  ASSERT_EQ(a.iterations, 2);
+  EXPECT_GT(a.history[0].subproblem_tolerance, 0.0);
+  EXPECT_TRUE(a.history[0].accepted);
+  EXPECT_LT(a.history[0].max_defect, o.defect_tolerance);
+  EXPECT_EQ(a.history[1].subproblem_tolerance, 0.0);
+}
+
 TEST(Scp, InvalidOptionsAreReportedNotThrown) {
   const auto prob = DoubleIntegrator();
   transcription::Trapezoidal tr(prob, transcription::Mesh::Uniform({4}));
