@@ -54,8 +54,9 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   // The configuration measured to give a certified plan (docs/tiltwing.md):
   // the full problem straight from the flights on 8/8/12/10 intervals, three
   // mesh-refinement passes at 2e-3, 8 kW rate penalties, rows backed off
-  // (0.025 g, 0.05 m/s of climb, 2 m of volume). The request's solver fields
-  // override.
+  // (0.025 g, 0.05 m/s of climb, 2 m of volume), the refinement passes
+  // warm-started with the previous pass's multipliers. The request's solver
+  // fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8, 12, 10};
@@ -64,6 +65,7 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   options->rate_penalty_w = 8000.0;
   options->body_rate_penalty_w = 8000.0;
   options->row_backoff = missions::VtolRowBackoff{0.025, 0.05, 2.0};
+  options->refine_warm_start = true;
   VtolSolverFromJson(solver, 4, options, e);
   if (e->size() == before)
     VtolSpecError(s.Validate(), "waypoint_n", "waypoint_m", e);

@@ -117,6 +117,7 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
     return "refine_passes: must be in [0, 10]";
   }
   if (!(mesh_tolerance > 0)) return "mesh_tolerance: must be > 0";
+  if (!(refine_warm_mu_init > 0)) return "refine_warm_mu_init: must be > 0";
   if (!(rate_penalty_w >= 0)) return "rate_penalty_w: must be >= 0";
   if (!(body_rate_penalty_w >= 0)) {
     return "body_rate_penalty_w: must be >= 0";
@@ -270,6 +271,8 @@ VtolResult SolveVtolMission(const VtolMission& mission,
       so.refine = true;
       so.mesh.max_passes = options.refine_passes + 1;
       so.mesh.tolerance = options.mesh_tolerance;
+      so.mesh.warm_start_duals = options.refine_warm_start;
+      so.settings.warm_start_mu_init = options.refine_warm_mu_init;
     }
     nlp::OcpSolveResult r = nlp::SolveOcp(full, start_guess, so);
     out.times.full_s = Seconds(t_full);

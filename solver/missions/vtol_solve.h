@@ -28,6 +28,11 @@ struct VtolSolveOptions {
   // 0: the fixed uniform mesh.
   int refine_passes = 0;
   double mesh_tolerance = 1e-3;
+  // Refinement passes start from the previous pass's multipliers too
+  // (nlp::MeshRefinementSettings::warm_start_duals), with this initial
+  // barrier parameter.
+  bool refine_warm_start = false;
+  double refine_warm_mu_init = 1e-6;
   double phase_tolerance = 1e-3;  // Ipopt tol and constr_viol_tol
   double full_tolerance = 1e-5;
   int phase_max_iterations = 400;

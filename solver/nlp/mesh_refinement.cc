@@ -3,9 +3,36 @@
 #include <chrono>
 #include <cmath>
 
+#include "solver/nlp/dual_transfer.h"
 #include "solver/nlp/interval_error.h"
 
 namespace vertiplan::nlp {
+namespace {
+
+// The primal point of `solved` interpolated onto `meshes` with its
+// multipliers carried over (TransferDuals); `guess` is left as it is when
+// either transcription or the transfer fails.
+void WarmStart(const transcription::CollocationProblem& problem,
+               const std::vector<transcription::PhaseMesh>& old_meshes,
+               const std::vector<transcription::PhaseMesh>& meshes,
+               const Settings& settings, const Result& solved,
+               InitialGuess& guess) {
+  transcription::Collocation from, to;
+  if (!from.Setup(problem, old_meshes, settings.scheme).empty() ||
+      !to.Setup(problem, meshes, settings.scheme).empty() ||
+      solved.x.size() != from.num_variables()) {
+    return;
+  }
+  InitialGuess g;
+  if (!TransferDuals(from, solved.lambda, solved.z_lower, solved.z_upper, to,
+                     g.lambda, g.z_lower, g.z_upper)) {
+    return;
+  }
+  g.x = to.Pack(solved.solution);
+  guess = std::move(g);
+}
+
+}  // namespace
 
 RefinementResult SolveWithMeshRefinement(
     const transcription::CollocationProblem& problem,
@@ -46,6 +73,7 @@ RefinementResult SolveWithMeshRefinement(
       out.status = Status::kSolved;
       break;
     }
+    const std::vector<transcription::PhaseMesh> old_meshes = meshes;
     bool grew = false;
     for (size_t p = 0; p < meshes.size(); ++p) {
       std::vector<int> pieces(meshes[p].num_intervals(), 1);
@@ -74,9 +102,12 @@ RefinementResult SolveWithMeshRefinement(
     }
     previous = out.final.solution;
     current = InitialGuess{};
-    // Primal only. A small initial barrier (near_solution) was measured to
-    // cost more iterations here than Ipopt's default, so it is not used.
+    // Without multipliers a small initial barrier (near_solution) was
+    // measured to cost more iterations here than Ipopt's default, so it is
+    // not used.
     current.solution = &previous;
+    if (mesh.warm_start_duals)
+      WarmStart(problem, old_meshes, meshes, settings, out.final, current);
   }
   out.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)

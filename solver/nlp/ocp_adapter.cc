@@ -109,7 +109,12 @@ class PhaseFunctions final : public transcription::NodeFunctions {
   template <class S>
   void Eval(const Eigen::Matrix<S, -1, 1>& z,
             Eigen::Matrix<S, -1, 1>& out) const {
-    const int n = nx_ + nu_;
+    // Constants get as many derivatives as the inputs carry (the
+    // differenced Hessian seeds fewer than nx + nu).
+    int n = nx_ + nu_;
+    if constexpr (!std::is_same_v<S, double>) {
+      if (z.size() > 0) n = static_cast<int>(z[0].derivatives().size());
+    }
     out.resize(nx_ + 1 + ng_);
     Eigen::Matrix<S, -1, 1> x = z.head(nx_), u = z.segment(nx_, nu_), xdot(nx_);
     Eigen::Matrix<S, -1, 1> p(phase_.parameters.size());

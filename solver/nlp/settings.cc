@@ -17,6 +17,7 @@ std::string Settings::Validate() const {
     return "mu_strategy: must be \"monotone\" or \"adaptive\"";
   }
   if (!(warm_mu_init > 0.0)) return "warm_mu_init: must be > 0";
+  if (!(warm_start_mu_init > 0.0)) return "warm_start_mu_init: must be > 0";
   if (print_level < 0 || print_level > 12)
     return "print_level: must be in [0, 12]";
   return "";

@@ -30,12 +30,14 @@ struct Settings {
   bool exact_hessian = true;
   // With exact_hessian: second derivatives by forward differences of the
   // exact first derivatives of each collocation point's Lagrangian term
-  // (one Ad1 evaluation per point variable) instead of nested AD (one Ad2
-  // evaluation per point). Much cheaper for large models (tilt-wing: about
-  // 20x); relative error about 1e-7.
+  // (one Ad1 evaluation per point variable, on the lower triangle) instead
+  // of nested AD (one Ad2 evaluation per point). Much cheaper for large
+  // models (tilt-wing: about 20x); relative error about 1e-7.
   bool differenced_hessian = false;
   double warm_mu_init =
-      1e-4;             // [mu_init] for starts near a solution (InitialGuess)
+      1e-4;  // [mu_init] for starts near a solution (InitialGuess)
+  // [mu_init] for primal-dual warm starts (InitialGuess with multipliers).
+  double warm_start_mu_init = 1e-6;
   int print_level = 0;  // [print_level] 0 is silent; the banner is always off
   // Polled at every Ipopt iteration; returning true stops the solve
   // (kCancelled).
@@ -54,6 +56,10 @@ struct MeshRefinementSettings {
   int max_pieces =
       4;  // an interval is split into at most this many parts per pass
   int max_intervals_per_phase = 4000;
+  // Passes after the first start from the previous pass's multipliers too
+  // (TransferDuals), an Ipopt warm start at Settings::warm_start_mu_init;
+  // false: from the interpolated primal point alone.
+  bool warm_start_duals = false;
   std::string Validate() const;
 };
 

@@ -124,7 +124,7 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
     o.SetStringValue("warm_start_init_point", "yes");
     o.SetNumericValue("warm_start_bound_push", 1e-9);
     o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
-    o.SetNumericValue("mu_init", 1e-6);
+    o.SetNumericValue("mu_init", settings.warm_start_mu_init);
   } else if (guess.near_solution) {
     o.SetNumericValue("mu_init", settings.warm_mu_init);
     o.SetNumericValue("bound_push", 1e-6);

@@ -136,36 +136,42 @@ void Collocation::DifferencedHessian(
     PhaseLayout& lay, const NodeFunctions& fn, const double* z, int j,
     const Eigen::Ref<const Eigen::VectorXd>& w) {
   const int nz = lay.nz;
+  const std::vector<int>& cols = lay.hess_columns;
+  const int nc = static_cast<int>(cols.size());
   hz_.setZero(nz, nz);
   // The gradient at z itself is in the cached Jacobian.
   g0_.noalias() = lay.J.middleCols(j * nz, nz).transpose() * w;
   lay.ad_z.resize(nz);
   lay.ad_out.resize(lay.nf);
-  for (int a : lay.hess_columns) {
+  if (ga_.size() < nz) ga_.resize(nz);
+  for (int p = 0; p < nc; ++p) {
+    const int a = cols[p];
+    // Column a is needed only on and below the diagonal (in the order of
+    // cols; symmetry gives the rest), so only cols[p..] carry derivatives:
+    // nc (nc + 1) / 2 directions in all instead of nc nz.
+    const int k = nc - p;
     // sqrt(machine epsilon) relative to the variable (forward differences
     // of exact gradients: truncation and rounding both about 1e-8).
     const double h = 1.5e-8 * std::max(1.0, std::abs(z[a]));
     for (int b = 0; b < nz; ++b) {
-      lay.ad_z[b] = ocp::Ad1(z[b] + (b == a ? h : 0.0), nz, b);
+      lay.ad_z[b] =
+          ocp::Ad1(z[b] + (b == a ? h : 0.0), ocp::Ad1Derivatives::Zero(k));
     }
+    for (int q = p; q < nc; ++q) lay.ad_z[cols[q]].derivatives()[q - p] = 1.0;
     // The step actually taken, after rounding.
     const double step = lay.ad_z[a].value() - z[a];
     fn.Evaluate(lay.ad_z, lay.ad_out);
-    ga_.setZero(nz);
-    for (int k = 0; k < lay.nf; ++k) {
-      if (w[k] == 0.0) continue;
-      const auto& d = lay.ad_out[k].derivatives();
-      for (Eigen::Index b = 0; b < d.size(); ++b) ga_[b] += w[k] * d[b];
+    ga_.head(k).setZero();
+    for (int o = 0; o < lay.nf; ++o) {
+      if (w[o] == 0.0) continue;
+      const auto& d = lay.ad_out[o].derivatives();
+      // Outputs that do not depend on z have no derivatives at all.
+      for (Eigen::Index b = 0; b < std::min<Eigen::Index>(d.size(), k); ++b)
+        ga_[b] += w[o] * d[b];
     }
-    hz_.col(a) = (ga_ - g0_) / step;
-  }
-  // Symmetrise where both halves were differenced.
-  for (size_t p = 0; p < lay.hess_columns.size(); ++p) {
-    const int a = lay.hess_columns[p];
-    for (size_t q = 0; q < p; ++q) {
-      const int b = lay.hess_columns[q];
-      const double m = 0.5 * (hz_(a, b) + hz_(b, a));
-      hz_(a, b) = hz_(b, a) = m;
+    for (int q = p; q < nc; ++q) {
+      const int b = cols[q];
+      hz_(b, a) = hz_(a, b) = (ga_[q - p] - g0_[b]) / step;
     }
   }
 }

@@ -29,9 +29,11 @@ class Collocation {
  public:
   // How HessianValues gets each point's second derivatives. kNestedAd: Ad2,
   // exact. kDifferencedGradient: forward differences of the exact (Ad1)
-  // gradient of the point's Lagrangian term, symmetrised: one Ad1
-  // evaluation per variable of the point, for models whose Ad2 evaluation
-  // costs far more (relative error about 1e-7).
+  // gradient of the point's Lagrangian term: one Ad1 evaluation per
+  // variable of the point, each carrying derivatives only for the lower
+  // triangle (n (n + 1) / 2 directions in all; symmetry gives the rest), for
+  // models whose Ad2 evaluation costs far more (relative error about 1e-7).
+  // Models must size their constants' derivatives from the inputs'.
   enum class HessianMode { kNestedAd, kDifferencedGradient };
   void set_hessian_mode(HessianMode mode) { hessian_mode_ = mode; }
   HessianMode hessian_mode() const { return hessian_mode_; }

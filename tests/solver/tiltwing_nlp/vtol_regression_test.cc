@@ -47,15 +47,20 @@ TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
   VtolSolveOptions o;
   o.intervals = {8, 8};
   const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
-  // Measured: 2.55 MJ (approach 1.01, landing 1.54) in 27.8 + 13.2 s.
-  ExpectConvergedNear(r, 2.55, {27.8, 13.2});
+  // Measured: 2.10 MJ (approach 0.53, landing 1.57) in 24.96 + 13.18 s. This
+  // coarse mesh has several local optima (2.2-3.2 MJ were measured under
+  // nearby Ipopt settings); which one is reached follows the iteration path:
+  // 2.33 MJ in 26.96 + 13.18 s with the fully differenced, symmetrised
+  // Hessian of before, 2.55 MJ earlier still.
+  ExpectConvergedNear(r, 2.10, {24.96, 13.18});
   // Through the conversion the blown wing flies beyond stall (paper, 5.2).
   EXPECT_GT(r.phases[0].stall_seconds, 1.0);
 }
 
 // The certified take-off configuration of docs/tiltwing.md (the
 // vtol_takeoff API defaults): the full problem from the INDI flights, three
-// mesh-refinement passes, 8 kW rate penalties, rows backed off.
+// mesh-refinement passes (warm-started with the previous multipliers), 8 kW
+// rate penalties, rows backed off.
 TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   VtolSolveOptions o;
   o.divide_and_conquer = false;
@@ -65,9 +70,18 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.rate_penalty_w = 8000.0;
   o.body_rate_penalty_w = 8000.0;
   o.row_backoff = VtolRowBackoff{0.025, 0.05, 2.0};
+  o.refine_warm_start = true;
   const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
-  // Measured: 6.739 MJ in 6.26 + 14.65 + 43.39 + 5.00 s, 251 iterations.
-  ExpectConvergedNear(r, 6.74, {6.26, 14.65, 43.39, 5.0});
+  // Measured: 6.755 MJ in 6.56 + 14.15 + 43.76 + 5.00 s, 193 iterations
+  // (152 + 17 + 12 + 12).
+  ExpectConvergedNear(r, 6.755, {6.56, 14.15, 43.76, 5.0});
+  // The warm-started passes after the first: 41 iterations measured, 62
+  // cold on the same meshes.
+  ASSERT_GE(r.mesh_passes.size(), 2u);
+  int later = 0;
+  for (size_t i = 1; i < r.mesh_passes.size(); ++i)
+    later += r.mesh_passes[i].nlp_iterations;
+  EXPECT_LT(later, 62);
   EXPECT_TRUE(r.mesh_converged) << r.message;
   // The certificate (re-integration, dense-grid rows, sharp volume) passes.
   EXPECT_TRUE(r.certificate.passed) << r.certificate.message;

@@ -6,7 +6,9 @@
 // exact Hessian by nested AD (default: differences of Ad1 gradients), NODC = no
 // divide and conquer, ENVBO = envelope back-off
 // (fraction of each Table 4 bound), NBO = load-factor back-off (g), CLIMBBO =
-// climb-gradient back-off (m/s), VOLBO = volume back-off (m).
+// climb-gradient back-off (m/s), VOLBO = volume back-off (m), WARM = warm
+// start of the refinement passes with the previous multipliers, at this
+// initial barrier parameter.
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -37,6 +39,10 @@ int main(int argc, char** argv) {
   if (const char* s = std::getenv("MU")) o.mu_strategy = s;
   if (const char* s = std::getenv("REFINE")) o.refine_passes = std::atoi(s);
   if (const char* s = std::getenv("MESHTOL")) o.mesh_tolerance = std::atof(s);
+  if (const char* s = std::getenv("WARM")) {  // WARM=mu_init of the passes
+    o.refine_warm_start = true;
+    o.refine_warm_mu_init = std::atof(s);
+  }
   if (const char* s = std::getenv("BODYW"))
     o.body_rate_penalty_w = std::atof(s);
   if (const char* s = std::getenv("NBO"))
