@@ -47,7 +47,9 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   // The configuration measured to give a certified plan (docs/tiltwing.md):
   // the full problem straight from the flights on 8 + 8 intervals, six
   // mesh-refinement passes at 2e-3, rate penalties of 8 kW, load factors
-  // backed off 0.025 g. The request's solver fields override.
+  // backed off 0.025 g, the refinement passes warm-started with the previous
+  // pass's multipliers (measured: the mesh converges, 649 iterations, 99 s
+  // CPU, against 890 and 170 s cold). The request's solver fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8};
@@ -56,6 +58,7 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   options->rate_penalty_w = 8000.0;
   options->body_rate_penalty_w = 8000.0;
   options->row_backoff.load_factor_g = 0.025;
+  options->refine_warm_start = true;
   VtolSolverFromJson(solver, 2, options, e);
   if (e->size() == before) VtolSpecError(s.Validate(), "start_n", "start_m", e);
   *spec = s;

@@ -77,6 +77,8 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
   const int nx = m::kNumTiltwingStates, nu = m::kNumActuators;
   bool integrator_ok = true;
   const VtolEnvelope env = VtolTable4Envelope();
+  Eigen::VectorXd rate_lo, rate_hi;  // Table 5 sharp, not the NLP's
+  VtolTable5Rates(mission.limits, rate_lo, rate_hi);
   for (size_t p = 0; p < problem.phases.size(); ++p) {
     const ocp::Phase& ph = problem.phases[p];
     const VtolPhaseDefinition& def = mission.phases[p];
@@ -115,7 +117,7 @@ VtolCertificate CertifyVtol(const VtolMission& mission,
         take(v, at + sn[j], &c.max_violation, &c.worst_violation);
       }
       for (int j = 0; j < nu; ++j) {
-        const double lo = ph.control_lower[j], hi = ph.control_upper[j];
+        const double lo = rate_lo[j], hi = rate_hi[j];
         const double v = std::max({lo - u[j], u[j] - hi, 0.0}) /
                          BoxScale(lo, hi, ph.control_scale[j]);
         take(v, at + "rate " + std::to_string(j), &c.max_violation,

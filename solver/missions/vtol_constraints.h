@@ -59,6 +59,11 @@ struct VtolRowBackoff {
   double load_factor_g = 0.0;       // n_x, n_y, n_z rows
   double climb_gradient_mps = 0.0;  // climb-gradient row, as climb rate
   double volume_m = 1.0;            // VtolVolumeShape::backoff_m
+  // Fraction of each Table 5 rate bound (the controls' box bounds) kept
+  // inside it at the collocation points: the Hermite-Simpson control
+  // interpolant overshoots between a node and the midpoint (a refined
+  // landing's elevator rate by 0.0094 of its bound).
+  double rate_fraction = 0.0;
 };
 
 // All path rows of one tilt-wing phase, normalised to O(1):

@@ -29,6 +29,23 @@ VtolEnvelope VtolTable4Envelope() {
       {60, 10, 6, rate, rate, rate, 20 * kDeg, 10 * kDeg, kInf}};
 }
 
+void VtolTable5Rates(const models::TiltwingLimits& limits,
+                     Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
+  namespace m = models;
+  lower.resize(m::kNumActuators);
+  upper.resize(m::kNumActuators);
+  for (int g = 0; g < 4; ++g) {
+    lower[g] = -limits.omega_rate_max;
+    upper[g] = limits.omega_rate_max;
+  }
+  lower[m::kTilt] = -limits.tilt_rate_max;
+  upper[m::kTilt] = limits.tilt_rate_max;
+  for (int a : {m::kAileron, m::kElevator}) {
+    lower[a] = -limits.flap_rate_max;
+    upper[a] = limits.flap_rate_max;
+  }
+}
+
 ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
                          const VtolProcedureVolume& volume,
@@ -65,18 +82,11 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
     ph.state_upper[m::kActuator0 + a] = limits.flap_max_rad;
   }
   // Table 5 rates (the controls).
-  ph.control_lower.resize(nu);
-  ph.control_upper.resize(nu);
-  for (int g = 0; g < 4; ++g) {
-    ph.control_lower[g] = -limits.omega_rate_max;
-    ph.control_upper[g] = limits.omega_rate_max;
-  }
-  ph.control_lower[m::kTilt] = -limits.tilt_rate_max;
-  ph.control_upper[m::kTilt] = limits.tilt_rate_max;
-  for (int a : {m::kAileron, m::kElevator}) {
-    ph.control_lower[a] = -limits.flap_rate_max;
-    ph.control_upper[a] = limits.flap_rate_max;
-  }
+  VtolTable5Rates(limits, ph.control_lower, ph.control_upper);
+  ph.control_lower *= 1.0 - row_backoff.rate_fraction;
+  ph.control_upper *= 1.0 - row_backoff.rate_fraction;
+  static_assert(m::kNumActuators == 7);
+  (void)nu;
   ph.nonconvex_constraints.push_back(std::make_shared<TiltwingPathConstraint>(
       model, limits, volume, def.rows, row_backoff));
   ph.running_cost = std::make_shared<TiltwingElectricPower>(

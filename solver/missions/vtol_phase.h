@@ -50,6 +50,11 @@ ocp::Phase MakeVtolPhase(std::shared_ptr<const models::TiltwingModel> model,
                          double envelope_backoff = 0.0,
                          const VtolRowBackoff& row_backoff = {});
 
+// Table 5 rate limits on the controls, as the certificate checks them
+// (MakeVtolPhase scales them by 1 - row_backoff.rate_fraction).
+void VtolTable5Rates(const models::TiltwingLimits& limits,
+                     Eigen::VectorXd& lower, Eigen::VectorXd& upper);
+
 // Table 4: bounds on [u, v, w, p, q, r, phi, theta, psi] (states 0-8), as
 // the certificate checks them. MakeVtolPhase tightens each finite bound b by
 // envelope_backoff * |b|: the collocation points then stay that far inside,

@@ -135,6 +135,9 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   if (!(row_backoff.volume_m >= 0 && row_backoff.volume_m <= 5.0)) {
     return "row_backoff.volume_m: must be in [0, 5]";
   }
+  if (!(row_backoff.rate_fraction >= 0 && row_backoff.rate_fraction <= 0.1)) {
+    return "row_backoff.rate_fraction: must be in [0, 0.1]";
+  }
   if (print_level < 0 || print_level > 12) {
     return "print_level: must be in [0, 12]";
   }

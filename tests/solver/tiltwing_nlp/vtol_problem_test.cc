@@ -220,6 +220,34 @@ TEST(VtolMissions, EnvelopeBackOffTightensTheNlpBoundsOnly) {
   EXPECT_NE(o.Validate(2).find("envelope_backoff"), std::string::npos);
 }
 
+TEST(VtolMissions, RateBackOffTightensTheNlpControlBoundsOnly) {
+  auto model = std::make_shared<const m::TiltwingModel>();
+  const VtolMission la = LandingMission(VtolLandingSpec{});
+  VtolRowBackoff bo;
+  bo.rate_fraction = 0.02;
+  const ocp::MultiPhaseProblem sharp = BuildVtolProblem(la, model);
+  const ocp::MultiPhaseProblem tight =
+      BuildVtolProblem(la, model, 0.0, 0.0, 0.0, bo);
+  Eigen::VectorXd lo, hi;
+  VtolTable5Rates(la.limits, lo, hi);
+  ASSERT_EQ(lo.size(), m::kNumActuators);
+  EXPECT_EQ(hi[m::kElevator], la.limits.flap_rate_max);
+  EXPECT_EQ(lo[m::kTilt], -la.limits.tilt_rate_max);
+  EXPECT_EQ(hi[0], la.limits.omega_rate_max);
+  EXPECT_EQ(tight.Validate(), "");
+  for (int p = 0; p < 2; ++p) {
+    for (int j = 0; j < m::kNumActuators; ++j) {
+      EXPECT_EQ(sharp.phases[p].control_upper[j], hi[j]) << j;
+      EXPECT_EQ(sharp.phases[p].control_lower[j], lo[j]) << j;
+      EXPECT_NEAR(tight.phases[p].control_upper[j], 0.98 * hi[j], 1e-12) << j;
+      EXPECT_NEAR(tight.phases[p].control_lower[j], 0.98 * lo[j], 1e-12) << j;
+    }
+  }
+  VtolSolveOptions o;
+  o.row_backoff.rate_fraction = 0.5;
+  EXPECT_NE(o.Validate(2).find("row_backoff.rate_fraction"), std::string::npos);
+}
+
 TEST(VtolLandingGuess, TrimSequenceFromStartToRestAboveTheSurface) {
   const VtolLandingSpec spec;
   const VtolGuess g = LandingTrimGuess(spec, m::TiltwingParameters{}, 41);

@@ -52,6 +52,8 @@ int main(int argc, char** argv) {
   if (const char* s = std::getenv("VOLBO"))
     o.row_backoff.volume_m = std::atof(s);
   if (const char* s = std::getenv("ENVBO")) o.envelope_backoff = std::atof(s);
+  if (const char* s = std::getenv("RATEBO"))
+    o.row_backoff.rate_fraction = std::atof(s);
   if (const char* s = std::getenv("PHASEIT"))
     o.phase_max_iterations = std::atoi(s);
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
