@@ -198,7 +198,10 @@ void TiltwingPathConstraint::Eval(const X& x, const U& u, G& g,
   }
   const S h = -S(x[m::kZ]);
   const double b = backoff ? shape_.backoff_m : 0.0;
-  auto clearance = [&](const S& floor) {
+  // Returns S, not the expression `S(...) / 10.0`: with AD scalars that
+  // expression refers to the temporary S(...), which dies at the return
+  // (valgrind: invalid reads here, values depending on freed memory).
+  auto clearance = [&](const S& floor) -> S {
     return S(h - floor - b * floor / (floor + volume_.h1_m)) / 10.0;
   };
   if (rows_.surface) {
