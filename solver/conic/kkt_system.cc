@@ -120,13 +120,11 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     }
   }
   nbounds_ = static_cast<int>(bnd_row_.size());
-  cs_cone_.assign(ncs, 0);
   cs_first_.assign(ncs + 1, nbounds_);
   for (int c = 0; c < nsoc; ++c) {
     const int cc = soc_condensed_[c];
     if (cc < 0) continue;
     const int r0 = p_ + cones.soc_offset(c);
-    cs_cone_[cc] = c;
     cs_first_[cc] = static_cast<int>(bnd_row_.size());
     for (int i = 0; i < cones.soc_dim(c); ++i) {
       bnd_row_.push_back(r0 + i - p_);
@@ -514,7 +512,7 @@ bool KktSystem::Factor() {
     // Condensed SOCs: G' H^-1 G with H^-1 = eta^-2 (2 Jw (Jw)' - J), whose
     // u-block eta^-2 (I + 2 w_u w_u') is a sum of positive terms (the t-row
     // is empty, so the cancelling t entries never enter).
-    const int ncs = static_cast<int>(cs_cone_.size());
+    const int ncs = condensed_cones();
     for (int cc = 0; cc < ncs; ++cc) {
       const double ie2 = cs_ie2_[cc];
       const int first = cs_first_[cc], last = cs_first_[cc + 1];
@@ -682,7 +680,7 @@ void KktSystem::ReduceRhs(const double* rb, double* v) const {
     v[bnd_px_[k]] += bnd_g_[k] * rb[k] * bnd_inv_[k];
   // Condensed SOCs: v += G' H^-1 r; (H^-1 r)_a = eta^-2 (r_a - 2 w_a (Jw)'r)
   // on the u rows.
-  const int ncs = static_cast<int>(cs_cone_.size());
+  const int ncs = condensed_cones();
   for (int cc = 0; cc < ncs; ++cc) {
     const int first = cs_first_[cc], last = cs_first_[cc + 1];
     const double* w = cs_w_.data() + first - nbounds_;
@@ -704,7 +702,7 @@ void KktSystem::RecoverBounds(const double* v, const double* rb,
     zb[k] = (bnd_g_[k] * v[bnd_px_[k]] - rb[k]) * bnd_inv_[k];
   }
   // Condensed SOCs: z = H^-1 (G x - r) = eta^-2 (2 Jw (Jw)'q - J q).
-  const int ncs = static_cast<int>(cs_cone_.size());
+  const int ncs = condensed_cones();
   for (int cc = 0; cc < ncs; ++cc) {
     const int first = cs_first_[cc], last = cs_first_[cc + 1];
     const int k = last - first;
@@ -729,7 +727,7 @@ double KktSystem::EliminatedRowsResidual(const double* bb, const double* x,
     rb[k] = bnd_g_[k] * x[bnd_px_[k]] - bnd_h_[k] * zb[k];
   }
   // Condensed SOCs: H z = eta^2 (2 w w'z - J z).
-  const int ncs = static_cast<int>(cs_cone_.size());
+  const int ncs = condensed_cones();
   for (int cc = 0; cc < ncs; ++cc) {
     const int first = cs_first_[cc], last = cs_first_[cc + 1];
     const int k = last - first;

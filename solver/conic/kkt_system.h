@@ -175,11 +175,12 @@ class KktSystem {
   // condensed SOC row without a nonzero (the t-row).
   int nb_ = 0, nbounds_ = 0, nkept_ = 0;
   std::vector<int> bnd_row_, bnd_k_, bnd_px_, bnd_slot_;
-  // Condensed SOCs: cone index, first eliminated row (cs_first_[cc] ..
-  // cs_first_[cc + 1]), slots of their (column, column) pairs in Factor()'s
-  // order, and w (indexed from nbounds_) and eta of the last FillCones().
+  // Condensed SOCs: first eliminated row (cs_first_[cc] .. cs_first_[cc +
+  // 1]), slots of their (column, column) pairs in Factor()'s order, and w
+  // (indexed from nbounds_) and eta^2, eta^-2 of the last FillCones().
   std::vector<int> soc_condensed_;  // per SOC: condensed index or -1
-  std::vector<int> cs_cone_, cs_first_, cs_pair_start_, cs_pair_slots_;
+  std::vector<int> cs_first_, cs_pair_start_, cs_pair_slots_;
+  int condensed_cones() const { return static_cast<int>(cs_first_.size()) - 1; }
   std::vector<double> cs_w_, cs_e2_, cs_ie2_;  // w, eta^2, eta^-2
   // Permuted row i of x: eliminated rows eidx_[eptr_[i] .. eptr_[i+1]) have
   // their nonzero in its column.

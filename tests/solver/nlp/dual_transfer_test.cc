@@ -17,17 +17,6 @@ using transcription::Collocation;
 using transcription::CollocationScheme;
 using transcription::PhaseMesh;
 
-InitialGuess BrachistochroneGuess() {
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                  Eigen::Ref<Eigen::VectorXd> u) {
-    x << 2.0 * t, 1.0 * t, 4.0 * t;
-    u << 1.0;
-  };
-  return g;
-}
-
 // Stationarity of the Lagrangian, grad f + J' lambda - z_L + z_U (Ipopt's
 // convention), at v, on the variables that are not fixed (Ipopt removes
 // those and reports no bound multipliers for them).
@@ -57,7 +46,7 @@ class DualTransfer : public ::testing::Test {
   void SetUp() override {
     problem_ = testing::BrachistochroneProblem(2.0, 1.0);
     solved_ = Solve(problem_, {PhaseMesh::Uniform(6)}, Settings{},
-                    BrachistochroneGuess());
+                    testing::BrachistochroneGuess());
     ASSERT_TRUE(solved_.is_solved()) << solved_.message;
     ASSERT_EQ(from_.Setup(problem_, {PhaseMesh::Uniform(6)},
                           CollocationScheme::kHermiteSimpson),
@@ -131,11 +120,13 @@ TEST(WarmRefinement, SameOptimumInFewerIterationsThanCold) {
   const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
   MeshRefinementSettings m;
   m.tolerance = 1e-7;
-  const RefinementResult cold = SolveWithMeshRefinement(
-      pr, {PhaseMesh::Uniform(4)}, Settings{}, m, BrachistochroneGuess());
+  const RefinementResult cold =
+      SolveWithMeshRefinement(pr, {PhaseMesh::Uniform(4)}, Settings{}, m,
+                              testing::BrachistochroneGuess());
   m.warm_start_duals = true;
-  const RefinementResult warm = SolveWithMeshRefinement(
-      pr, {PhaseMesh::Uniform(4)}, Settings{}, m, BrachistochroneGuess());
+  const RefinementResult warm =
+      SolveWithMeshRefinement(pr, {PhaseMesh::Uniform(4)}, Settings{}, m,
+                              testing::BrachistochroneGuess());
   ASSERT_TRUE(cold.is_solved()) << cold.message;
   ASSERT_TRUE(warm.is_solved()) << warm.message;
   ASSERT_GT(warm.passes.size(), 1u);

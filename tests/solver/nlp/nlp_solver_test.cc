@@ -91,13 +91,7 @@ TEST(NlpSolver, BrachistochroneMatchesCycloid) {
   const double X = 2.0, Y = 1.0;
   const auto pr = testing::BrachistochroneProblem(X, Y);
   Settings s;
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [&](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                   Eigen::Ref<Eigen::VectorXd> u) {
-    x << X * t, Y * t, 4.0 * t;
-    u << 1.0;
-  };
+  const InitialGuess g = testing::BrachistochroneGuess(X, Y);
   const Result r = Solve(pr, {PhaseMesh::Uniform(30)}, s, g);
   ASSERT_TRUE(r.is_solved()) << r.message;
   const double exact = testing::BrachistochroneTime(X, Y, 9.81);
@@ -110,13 +104,7 @@ TEST(NlpSolver, CancelCallbackStopsTheSolve) {
   Settings s;
   int calls = 0;
   s.cancel = [&calls] { return ++calls >= 3; };
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                  Eigen::Ref<Eigen::VectorXd> u) {
-    x << 2.0 * t, 1.0 * t, 4.0 * t;
-    u << 1.0;
-  };
+  const InitialGuess g = testing::BrachistochroneGuess();
   const Result r = Solve(pr, {PhaseMesh::Uniform(30)}, s, g);
   EXPECT_EQ(r.status, Status::kCancelled);
   EXPECT_EQ(calls, 3);
@@ -127,13 +115,7 @@ TEST(NlpSolver, PassedDeadlineStopsAtFirstIteration) {
   const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
   Settings s;
   s.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                  Eigen::Ref<Eigen::VectorXd> u) {
-    x << 2.0 * t, 1.0 * t, 4.0 * t;
-    u << 1.0;
-  };
+  const InitialGuess g = testing::BrachistochroneGuess();
   const Result r = Solve(pr, {PhaseMesh::Uniform(30)}, s, g);
   EXPECT_EQ(r.status, Status::kTimeLimit);
   EXPECT_EQ(r.history.size(), 1u);
@@ -141,13 +123,7 @@ TEST(NlpSolver, PassedDeadlineStopsAtFirstIteration) {
 
 TEST(MeshRefinement, BrachistochroneMeetsToleranceByReintegration) {
   const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                  Eigen::Ref<Eigen::VectorXd> u) {
-    x << 2.0 * t, 1.0 * t, 4.0 * t;
-    u << 1.0;
-  };
+  const InitialGuess g = testing::BrachistochroneGuess();
   MeshRefinementSettings m;
   m.tolerance = 1e-7;
   const RefinementResult r =
@@ -198,13 +174,7 @@ TEST(NlpSolver, MaxIterationsIsMapped) {
   const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
   Settings s;
   s.max_iterations = 2;
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                  Eigen::Ref<Eigen::VectorXd> u) {
-    x << 2.0 * t, 1.0 * t, 4.0 * t;
-    u << 1.0;
-  };
+  const InitialGuess g = testing::BrachistochroneGuess();
   const Result r = Solve(pr, {PhaseMesh::Uniform(30)}, s, g);
   EXPECT_EQ(r.status, Status::kMaxIterations);
 }
@@ -212,13 +182,7 @@ TEST(NlpSolver, MaxIterationsIsMapped) {
 TEST(NlpSolver, WarmStartWithMultipliersTakesFewerIterations) {
   const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
   Settings s;
-  InitialGuess g;
-  g.durations = {1.0};
-  g.function = [](int, double t, Eigen::Ref<Eigen::VectorXd> x,
-                  Eigen::Ref<Eigen::VectorXd> u) {
-    x << 2.0 * t, 1.0 * t, 4.0 * t;
-    u << 1.0;
-  };
+  const InitialGuess g = testing::BrachistochroneGuess();
   const Result cold = Solve(pr, {PhaseMesh::Uniform(30)}, s, g);
   ASSERT_TRUE(cold.is_solved());
   InitialGuess warm;

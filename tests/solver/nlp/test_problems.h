@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 
+#include "solver/nlp/solver.h"
 #include "solver/transcription/collocation_problem.h"
 
 namespace vertiplan::nlp::testing {
@@ -89,6 +90,19 @@ struct FinalTime {
     return e[e.size() - 1];
   }
 };
+
+// Straight-line start for BrachistochroneProblem(X, Y): one unit of time,
+// (x, y, v) = (X, Y, 4) t, u = 1.
+inline InitialGuess BrachistochroneGuess(double X = 2.0, double Y = 1.0) {
+  InitialGuess g;
+  g.durations = {1.0};
+  g.function = [X, Y](int, double t, Eigen::Ref<Eigen::VectorXd> x,
+                      Eigen::Ref<Eigen::VectorXd> u) {
+    x << X * t, Y * t, 4.0 * t;
+    u << 1.0;
+  };
+  return g;
+}
 
 inline transcription::CollocationProblem BrachistochroneProblem(double X,
                                                                 double Y) {
