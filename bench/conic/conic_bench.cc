@@ -83,6 +83,8 @@ struct Options {
   int verbosity = 0;  // Settings::verbosity (2: one line per iteration)
   double step_fraction = -1.0;  // Settings::step_fraction; negative: default
   bool condense = true;         // Settings::condense_socs
+  // --file: benchmark only these problems (.cbf / .cbf.gz, or QPSOC text).
+  std::vector<std::string> files;
 };
 
 void Run(const Case& c, const Options& o, bool eliminate_bounds) {
@@ -199,6 +201,8 @@ int main(int argc, char** argv) {
       o.condense = v == "on";
     } else if (!std::strcmp(argv[i], "--step-fraction") && i + 1 < argc) {
       o.step_fraction = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--file") && i + 1 < argc) {
+      o.files.push_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--verbosity") && i + 1 < argc) {
       o.verbosity = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--static-reg") && i + 1 < argc) {
@@ -213,49 +217,75 @@ int main(int argc, char** argv) {
                    "[--refinement-fraction F] [--kernels] "
                    "[--bounds on|off|both] [--soc-expansion-min-dim K] "
                    "[--static-reg EPS] [--refinement-steps K] "
-                   "[--step-fraction F] [--verbosity V] [--condense on|off]\n");
+                   "[--step-fraction F] [--verbosity V] [--condense on|off] "
+                   "[--file PATH.cbf[.gz]|PATH.txt]...\n");
       return 2;
     }
   }
   std::vector<Case> cases;
-  for (int nodes : {50, 100, 150}) {
-    for (auto [nx, nu] : {std::pair{4, 2}, {4, 3}, {6, 3}, {13, 4}}) {
-      char name[64];
-      std::snprintf(name, sizeof(name), "ocp N=%d nx=%d nu=%d", nodes, nx, nu);
-      cases.push_back(
-          {name, "ocp-socp", bench::MakeOcpSocp({nodes, nx, nu, 1})});
+  for (const std::string& path : o.files) {
+    const bool cbf = path.find(".cbf") != std::string::npos;
+    std::string err;
+    Problem pr;
+    if (cbf) {
+      CbfFile cf;
+      err = ReadCbfFile(path, &cf);
+      pr = cf.problem;
+    } else {
+      ProblemFile pf;
+      err = ReadQpsocFile(path, &pf);
+      pr = pf.problem;
     }
-  }
-  const std::string root = std::string(VERTIPLAN_TEST_DATA_DIR) + "/testsets/";
-  for (const char* f :
-       {"ocp_generated/pdg_N20.txt", "ocp_generated/pdg_N50.txt",
-        "ocp_generated/pdg_N100.txt", "ocp_generated/oscmass_N50.txt",
-        "ocp_generated/oscmass_N100.txt", "socp_unit/qoco_cvxpy_socp_1.txt",
-        "socp_unit/qoco_cvxpy_socp_3ax0.txt", "cblib/sambal.qpsoc.txt",
-        "maros_meszaros/qpsoc/HS118.txt", "maros_meszaros/qpsoc/CVXQP1_S.txt",
-        "maros_meszaros/qpsoc/DUALC1.txt", "maros_meszaros/qpsoc/QAFIRO.txt",
-        "maros_meszaros/qpsoc/QSC205.txt", "maros_meszaros/qpsoc/KSIP.txt"}) {
-    ProblemFile pf;
-    const std::string err = ReadQpsocFile(root + f, &pf);
     if (!err.empty()) {
-      std::fprintf(stderr, "%s\n", err.c_str());
+      std::fprintf(stderr, "%s: %s\n", path.c_str(), err.c_str());
       return 1;
     }
-    cases.push_back({pf.name, "testset", pf.problem});
+    const size_t slash = path.find_last_of('/');
+    cases.push_back({slash == std::string::npos ? path : path.substr(slash + 1),
+                     "file", pr});
   }
-  // SCP subproblems of the RCAM Monte Carlo (tests/data/conic/rcam): about
-  // 1600 of their 4100 cone rows are trust-region and variable bounds.
-  for (const char* f : {"sub_237_it6", "sub_10_it19", "sub_19_it42"}) {
-    CbfFile cf;
-    const std::string err = ReadCbfFile(
-        std::string(VERTIPLAN_TEST_DATA_DIR) + "/conic/rcam/" + f + ".cbf.gz",
-        &cf);
-    if (!err.empty()) {
-      std::fprintf(stderr, "%s\n", err.c_str());
-      return 1;
+  if (o.files.empty()) {
+    for (int nodes : {50, 100, 150}) {
+      for (auto [nx, nu] : {std::pair{4, 2}, {4, 3}, {6, 3}, {13, 4}}) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "ocp N=%d nx=%d nu=%d", nodes, nx,
+                      nu);
+        cases.push_back(
+            {name, "ocp-socp", bench::MakeOcpSocp({nodes, nx, nu, 1})});
+      }
     }
-    cases.push_back({std::string("rcam ") + f, "scp", cf.problem});
-  }
+    const std::string root =
+        std::string(VERTIPLAN_TEST_DATA_DIR) + "/testsets/";
+    for (const char* f :
+         {"ocp_generated/pdg_N20.txt", "ocp_generated/pdg_N50.txt",
+          "ocp_generated/pdg_N100.txt", "ocp_generated/oscmass_N50.txt",
+          "ocp_generated/oscmass_N100.txt", "socp_unit/qoco_cvxpy_socp_1.txt",
+          "socp_unit/qoco_cvxpy_socp_3ax0.txt", "cblib/sambal.qpsoc.txt",
+          "maros_meszaros/qpsoc/HS118.txt", "maros_meszaros/qpsoc/CVXQP1_S.txt",
+          "maros_meszaros/qpsoc/DUALC1.txt", "maros_meszaros/qpsoc/QAFIRO.txt",
+          "maros_meszaros/qpsoc/QSC205.txt", "maros_meszaros/qpsoc/KSIP.txt"}) {
+      ProblemFile pf;
+      const std::string err = ReadQpsocFile(root + f, &pf);
+      if (!err.empty()) {
+        std::fprintf(stderr, "%s\n", err.c_str());
+        return 1;
+      }
+      cases.push_back({pf.name, "testset", pf.problem});
+    }
+    // SCP subproblems of the RCAM Monte Carlo (tests/data/conic/rcam): about
+    // 1600 of their 4100 cone rows are trust-region and variable bounds.
+    for (const char* f : {"sub_237_it6", "sub_10_it19", "sub_19_it42"}) {
+      CbfFile cf;
+      const std::string err = ReadCbfFile(
+          std::string(VERTIPLAN_TEST_DATA_DIR) + "/conic/rcam/" + f + ".cbf.gz",
+          &cf);
+      if (!err.empty()) {
+        std::fprintf(stderr, "%s\n", err.c_str());
+        return 1;
+      }
+      cases.push_back({std::string("rcam ") + f, "scp", cf.problem});
+    }
+  }  // built-in cases
   if (o.kernels) {
     std::printf(
         "| problem | KKT dim | L nnz | factor [us] | solve, refined [us] "
