@@ -768,7 +768,7 @@ void KktSystem::SolveInPlace(double* v) {
   }
 }
 
-void KktSystem::SolveRefine(int count) {
+void KktSystem::SolveRefine(int count, const double* rel_floor) {
   const bool fused = count == 2 && !use_eigen_;
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
@@ -782,6 +782,9 @@ void KktSystem::SolveRefine(int count) {
     r.tol = std::max(
         options_.refinement_abs_tol + options_.refinement_rel_tol * r.rhs_norm,
         std::min(acceptable_, 1e-6 * std::max(1.0, r.rhs_norm)));
+    if (rel_floor) {
+      r.tol = std::max(r.tol, rel_floor[c] * std::max(1.0, r.rhs_norm));
+    }
     r.steps = 0;
   }
   // A pair's residual is one row-wise pass (RowResidual2, the eliminated
@@ -900,10 +903,11 @@ double KktSystem::Solve(const double* rx, const double* rz, double* x,
 
 void KktSystem::Solve2(const double* rx1, const double* rz1, double* x1,
                        double* z1, const double* rx2, const double* rz2,
-                       double* x2, double* z2, double* err, double* rhs_norm) {
+                       double* x2, double* z2, double* err, double* rhs_norm,
+                       const double* rel_floor) {
   Load(rx1, rz1, &rhs_[0]);
   Load(rx2, rz2, &rhs_[1]);
-  SolveRefine(2);
+  SolveRefine(2, rel_floor);
   Store(rhs_[0], x1, z1);
   Store(rhs_[1], x2, z2);
   for (int c = 0; c < 2; ++c) {

@@ -71,10 +71,12 @@ class KktSystem {
   double Solve(const double* rx, const double* rz, double* x, double* z);
   // Two systems with the same factorisation in fused passes (the constant and
   // the affine direction). Returns the two final residuals in err[0..1] and
-  // the right-hand sides' inf-norms in rhs_norm[0..1].
+  // the right-hand sides' inf-norms in rhs_norm[0..1]. rel_floor (optional):
+  // the refinement of system c also stops once its residual is below
+  // rel_floor[c] * max(1, rhs_norm[c]).
   void Solve2(const double* rx1, const double* rz1, double* x1, double* z1,
               const double* rx2, const double* rz2, double* x2, double* z2,
-              double* err, double* rhs_norm);
+              double* err, double* rhs_norm, const double* rel_floor = nullptr);
 
   // Changes the static regularisation; call FillData() and FillCones()
   // afterwards. Does not allocate.
@@ -127,7 +129,7 @@ class KktSystem {
   void Load(const double* rx, const double* rz, Rhs* r);
   void Store(const Rhs& r, double* x, double* z) const;
   // Solves and refines rhs_[0 .. count).
-  void SolveRefine(int count);
+  void SolveRefine(int count, const double* rel_floor = nullptr);
   void SolveInPlace(double* v);
   // Bound rows: v (reduced, permuted) += g rb / (H + eps) on their columns.
   void ReduceRhs(const double* rb, double* v) const;

@@ -17,6 +17,15 @@ namespace vertiplan::conic {
 
 namespace {
 
+// Relative residual (to max(1, ||rhs||_inf)) below which the affine
+// direction is not refined. Its first solve is usually at 1e-8 already, so it
+// skips most of its refinement (OCP 100/4/3 and SCP subproblems: 6-8 % fewer
+// triangular solves, same iterations). Tried: 1e-6 changes the path on the
+// ill-conditioned RCAM dumps (sub_10_it19 then fails); deferring the
+// constant direction's refinement until dtau is known also saved solves but
+// sub_19_it42 then fails (docs/conic.md, fourth round).
+constexpr double kAffineResidualFloor = 1e-7;
+
 using Clock = std::chrono::steady_clock;
 using Vec = Eigen::VectorXd;
 
@@ -569,8 +578,11 @@ Status Solver::Impl::Run() {
       tmp_n = -qs;
       kkt_worst = 0.0;
       double errs[2], norms[2];
+      // The affine direction only chooses sigma and the second-order
+      // correction: it is not refined below kAffineResidualFloor.
+      const double floors[2] = {0.0, kAffineResidualFloor};
       kkt.Solve2(tmp_n.data(), bs.data(), x2.data(), z2.data(), rx.data(),
-                 tmp_c.data(), x1.data(), z1.data(), errs, norms);
+                 tmp_c.data(), x1.data(), z1.data(), errs, norms, floors);
       info.linear_solve_time_s += Seconds(ts, Clock::now());
       for (int c = 0; c < 2; ++c) note_residual(errs[c], norms[c]);
       info.kkt_residual = errs[1];

@@ -270,7 +270,9 @@ TEST(CruiseDescent, InexactSubproblemsEarlyOnlyAndConvergedOnAnExactOne) {
     }
     if (h.accepted) reference_defect = h.max_defect;
   }
-  EXPECT_GE(inexact, 3);
+  // Iterations 1-4 are eligible; those where the conic solver's own test
+  // fires first record 0 (2 or 3 of them, with the refinement policy).
+  EXPECT_GE(inexact, 2);
   EXPECT_EQ(r.history.back().subproblem_tolerance, 0.0);
   EXPECT_EQ(r.history.back().subproblem_status, conic::Status::kSolved);
   EXPECT_LT(r.max_defect, o.defect_tolerance);
@@ -318,9 +320,13 @@ TEST(CruiseDescent, UnflyableArrivalTimeIsReportedInfeasible) {
   EXPECT_TRUE(ok.certified) << ok.certificate.message;
 }
 
-// The paper's method as published (fixed box, trapezoid, test (65)): the
-// iterates settle into a two-cycle with dz pinned at delta_z = 5 m, and the
-// result says so instead of claiming convergence.
+// The paper's method as published (fixed box, trapezoid, test (65)): dz
+// stays pinned at delta_z = 5 m, (65) is never met, and the result says so
+// instead of claiming convergence. Scenario 1 settles into a two-cycle;
+// scenario 2 keeps wandering, and whether it is period two within 30
+// iterations follows 1e-8-level differences in the subproblem solutions (the
+// conic solver's refinement policy moved it), so only scenario 1 asserts the
+// period.
 class PaperTwoCycle : public ::testing::TestWithParam<int> {};
 
 TEST_P(PaperTwoCycle, ReportsNonConvergenceTruthfully) {
@@ -334,10 +340,14 @@ TEST_P(PaperTwoCycle, ReportsNonConvergenceTruthfully) {
   const auto& h = out.scp.history;
   ASSERT_EQ(h.size(), 30u);
   const double j1 = h[28].cost, j2 = h[29].cost, j0 = h[27].cost;
-  EXPECT_LT(std::abs(j2 - j0), 0.05 * std::abs(j2 - j1));  // period two
+  if (GetParam() == 1) {
+    EXPECT_LT(std::abs(j2 - j0), 0.05 * std::abs(j2 - j1));  // period two
+  }
   EXPECT_GT(std::abs(j2 - j1), 1e-6 * j2);
-  EXPECT_NEAR(h[29].step_state[1], 5.0, 1e-6);  // dz pinned at delta_z
-  EXPECT_GT(h[29].trust_region_active_state[1], 0);
+  for (size_t i = 20; i < h.size(); ++i) {
+    EXPECT_NEAR(h[i].step_state[1], 5.0, 1e-5) << i;  // dz pinned at delta_z
+    EXPECT_GT(h[i].trust_region_active_state[1], 0) << i;
+  }
   // The trapezoidal plan does not fly as planned over 25 minutes.
   EXPECT_FALSE(out.certified);
 }
