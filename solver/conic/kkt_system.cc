@@ -3,8 +3,6 @@
 #include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <numeric>
 #include <utility>
 
 namespace vertiplan::conic {
@@ -182,9 +180,12 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   cs_pair_start_.assign(ncs + 1, 0);
   cs_pair_slots_.clear();
   if (ncs > 0) {
-    std::map<std::pair<int, int>, int> where;
+    // The pairs are (x, x) entries: look them up per column among the
+    // entries of the x block (P's and the diagonal), a few per column.
+    std::vector<std::vector<std::pair<int, int>>> xcol(n_);  // (row, slot)
     for (int t = 0; t < static_cast<int>(entries.size()); ++t) {
-      where.emplace(entries[t], t);
+      const auto [i, j] = entries[t];
+      if (j < n_) xcol[j].emplace_back(i, t);
     }
     for (int cc = 0; cc < ncs; ++cc) {
       cs_pair_start_[cc] = static_cast<int>(cs_pair_slots_.size());
@@ -192,13 +193,17 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
         if (bnd_col[a] < 0) continue;
         for (int b = a; b < cs_first_[cc + 1]; ++b) {
           if (bnd_col[b] < 0) continue;
-          const std::pair<int, int> key(std::min(bnd_col[a], bnd_col[b]),
-                                        std::max(bnd_col[a], bnd_col[b]));
-          auto it = where.find(key);
-          if (it == where.end()) {
-            it = where.emplace(key, add(key.first, key.second)).first;
+          const int i = std::min(bnd_col[a], bnd_col[b]);
+          const int j = std::max(bnd_col[a], bnd_col[b]);
+          int slot = -1;
+          for (const auto& [row, t] : xcol[j]) {
+            if (row == i) slot = t;
           }
-          cs_pair_slots_.push_back(it->second);
+          if (slot < 0) {
+            slot = add(i, j);
+            xcol[j].emplace_back(i, slot);
+          }
+          cs_pair_slots_.push_back(slot);
         }
       }
     }
@@ -280,13 +285,17 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   amd(pattern, perm);
   std::vector<int> full_pos(full_dim, 0);
   for (int k = 0; k < full_dim; ++k) full_pos[perm.indices()[k]] = k;
-  std::vector<int> by_pos(dim_);
-  std::iota(by_pos.begin(), by_pos.end(), 0);
-  std::sort(by_pos.begin(), by_pos.end(), [&](int a, int b) {
-    return full_pos[full_index[a]] < full_pos[full_index[b]];
-  });
-  newpos_.assign(dim_, 0);
-  for (int k = 0; k < dim_; ++k) newpos_[by_pos[k]] = k;
+  // The kept rows in the order of their full positions (distinct, so a
+  // bucket pass instead of a sort).
+  {
+    std::vector<int> at(full_dim, -1);
+    for (int a = 0; a < dim_; ++a) at[full_pos[full_index[a]]] = a;
+    newpos_.assign(dim_, 0);
+    int k = 0;
+    for (int f = 0; f < full_dim; ++f) {
+      if (at[f] >= 0) newpos_[at[f]] = k++;
+    }
+  }
 
   // Permuted upper pattern with sorted rows; slot -> position.
   const int nnz = static_cast<int>(entries.size());
@@ -300,11 +309,17 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     colptr_[pc[s] + 1]++;
   }
   for (int j = 0; j < dim_; ++j) colptr_[j + 1] += colptr_[j];
+  // Entries by (column, row): a counting pass by row, then a stable one by
+  // column.
   std::vector<int> order(nnz);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return pc[a] != pc[b] ? pc[a] < pc[b] : pr[a] < pr[b];
-  });
+  {
+    std::vector<int> by_row(nnz), rowptr(dim_ + 1, 0);
+    for (int t = 0; t < nnz; ++t) rowptr[pr[t] + 1]++;
+    for (int i = 0; i < dim_; ++i) rowptr[i + 1] += rowptr[i];
+    for (int t = 0; t < nnz; ++t) by_row[rowptr[pr[t]]++] = t;
+    std::vector<int> next(colptr_.begin(), colptr_.end() - 1);
+    for (int t : by_row) order[next[pc[t]]++] = t;
+  }
   rows_.assign(nnz, 0);
   std::vector<int> slotpos(nnz);
   for (int t = 0; t < nnz; ++t) {
