@@ -127,9 +127,11 @@ void SparseLdl::Solve(double* x) const {
     const double xi = x[i];
     for (int p = lp[i]; p < lp[i + 1]; ++p) x[li[p]] -= lx[p] * xi;
   }
-  for (int i = 0; i < n; ++i) x[i] *= dinv_[i];
+  // D^-1 is applied as each entry is reached in the backward pass (rows
+  // below i are final by then): one pass fewer.
+  const double* dinv = dinv_.data();
   for (int i = n - 1; i >= 0; --i) {
-    double xi = x[i];
+    double xi = x[i] * dinv[i];
     for (int p = lp[i]; p < lp[i + 1]; ++p) xi -= lx[p] * x[li[p]];
     x[i] = xi;
   }
@@ -149,12 +151,9 @@ void SparseLdl::Solve2(double* x, double* y) const {
       y[r] -= l * yi;
     }
   }
-  for (int i = 0; i < n; ++i) {
-    x[i] *= dinv_[i];
-    y[i] *= dinv_[i];
-  }
+  const double* dinv = dinv_.data();
   for (int i = n - 1; i >= 0; --i) {
-    double xi = x[i], yi = y[i];
+    double xi = x[i] * dinv[i], yi = y[i] * dinv[i];
     for (int p = lp[i]; p < lp[i + 1]; ++p) {
       const double l = lx[p];
       const int r = li[p];
