@@ -433,6 +433,17 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   return "";
 }
 
+void KktSystem::SetNumericOptions(double dynamic_eps, double dynamic_delta,
+                                  int refinement_steps,
+                                  double refinement_abs_tol,
+                                  double refinement_rel_tol) {
+  options_.dynamic_eps = dynamic_eps;
+  options_.dynamic_delta = dynamic_delta;
+  options_.refinement_steps = refinement_steps;
+  options_.refinement_abs_tol = refinement_abs_tol;
+  options_.refinement_rel_tol = refinement_rel_tol;
+}
+
 void KktSystem::SetStaticRegularization(double eps) {
   options_.static_reg = eps;
   for (int i = 0; i < dim_; ++i) shift_[i] = signs_[i] * eps;

@@ -78,6 +78,11 @@ class KktSystem {
               const double* rx2, const double* rz2, double* x2, double* z2,
               double* err, double* rhs_norm, const double* rel_floor = nullptr);
 
+  // Changes the dynamic regularisation and refinement parameters (the
+  // numeric fields of Options; the structural ones stay). Does not allocate.
+  void SetNumericOptions(double dynamic_eps, double dynamic_delta,
+                         int refinement_steps, double refinement_abs_tol,
+                         double refinement_rel_tol);
   // Changes the static regularisation; call FillData() and FillCones()
   // afterwards. Does not allocate.
   void SetStaticRegularization(double eps);

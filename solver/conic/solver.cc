@@ -814,6 +814,49 @@ Status Solver::Solve() {
   return im.Run();
 }
 
+Status Solver::UpdateSettings(const Settings& settings) {
+  Impl& im = *impl_;
+  auto bad = [&im](const std::string& msg) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = msg;
+    return Status::kInvalidInput;
+  };
+  if (!im.ready) return bad("UpdateSettings: Setup() has not succeeded");
+  if (std::string err = settings.Validate(); !err.empty()) {
+    return bad("UpdateSettings: " + err);
+  }
+  const Settings& old = im.settings;
+  const char* fixed = nullptr;
+  if (settings.equilibrate != old.equilibrate) fixed = "equilibrate";
+  if (settings.equilibrate_iterations != old.equilibrate_iterations) {
+    fixed = "equilibrate_iterations";
+  }
+  if (settings.kkt_backend != old.kkt_backend) fixed = "kkt_backend";
+  if (settings.soc_expansion_min_dim != old.soc_expansion_min_dim) {
+    fixed = "soc_expansion_min_dim";
+  }
+  if (settings.eliminate_bounds != old.eliminate_bounds) {
+    fixed = "eliminate_bounds";
+  }
+  if (settings.condense_socs != old.condense_socs) fixed = "condense_socs";
+  if (fixed) {
+    return bad(std::string("UpdateSettings: Settings.") + fixed +
+               " shapes the KKT system and cannot change after Setup() "
+               "(call Setup() again)");
+  }
+  im.settings = settings;
+  // The static regularisation is compared and applied at the next Solve().
+  im.kkt.SetNumericOptions(
+      settings.dynamic_regularization_eps,
+      settings.dynamic_regularization_delta, settings.refinement_steps,
+      settings.refinement_abs_tol, settings.refinement_rel_tol);
+  if (im.info.history.capacity() <
+      static_cast<size_t>(settings.max_iterations) + 1) {
+    im.info.history.reserve(settings.max_iterations + 1);
+  }
+  return Status::kUnsolved;
+}
+
 Status Solver::UpdateLinearCost(const Eigen::VectorXd& q) {
   Impl& im = *impl_;
   if (!im.ready || q.size() != im.n || !q.allFinite()) {

@@ -35,6 +35,14 @@ class Solver {
   Status UpdateMatrices(const SparseMatrix& P, const SparseMatrix& A,
                         const SparseMatrix& G);
 
+  // New settings for the next Solve() without a new analysis: tolerances,
+  // limits, regularisation and refinement parameters, step rule, verbosity.
+  // The fields that shape the KKT system (equilibrate, equilibrate_iterations,
+  // kkt_backend, soc_expansion_min_dim, eliminate_bounds, condense_socs) must
+  // keep their Setup() values: kInvalidInput naming the field otherwise, and
+  // the previous settings stay. Does not allocate unless max_iterations grows.
+  Status UpdateSettings(const Settings& settings);
+
   // Polled once per iteration; returning true cancels (status kCancelled).
   void SetCancelCallback(std::function<bool()> should_cancel);
 

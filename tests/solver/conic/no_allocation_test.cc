@@ -89,6 +89,20 @@ void CheckProblem(const Problem& pr, bool eliminate_bounds = false,
   EXPECT_EQ(n, 0);
   EXPECT_TRUE(IsSolved(solver.info().status)) << solver.info().message;
   EXPECT_GT(solver.info().iterations, 3);
+  // New tolerances and refinement parameters between solves (the SCP's
+  // inexact subproblems), within the iteration limit given at Setup().
+  Settings loose = settings;
+  loose.tol_feas = loose.tol_gap_abs = loose.tol_gap_rel = 1e-6;
+  loose.refinement_steps = 4;
+  loose.static_regularization = 1e-9;
+  n = AllocationsDuring([&] {
+    EXPECT_EQ(solver.UpdateSettings(loose), Status::kUnsolved);
+    solver.Solve();
+    EXPECT_EQ(solver.UpdateSettings(settings), Status::kUnsolved);
+    solver.Solve();
+  });
+  EXPECT_EQ(n, 0);
+  EXPECT_TRUE(IsSolved(solver.info().status)) << solver.info().message;
 }
 
 TEST(NoAllocation, RandomSocpWithLargeConeSolveAndUpdates) {

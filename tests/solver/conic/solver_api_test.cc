@@ -200,6 +200,78 @@ TEST(Solver, LoosePresetStopsEarlierButNearTheOptimum) {
               1e-4 * std::abs(a.info().objective));
 }
 
+// UpdateSettings() between solves gives what a fresh Setup() with those
+// settings gives, to the bit, and going back restores the first solve.
+TEST(Solver, UpdateSettingsMatchesAFreshSetup) {
+  const Problem pr = bench::MakeOcpSocp({40, 6, 3, 3});
+  Settings tight, loose;
+  loose.tol_feas = loose.tol_gap_abs = loose.tol_gap_rel = 1e-5;
+  loose.max_iterations = 50;
+  loose.static_regularization = 1e-9;
+  loose.refinement_steps = 3;
+  Solver a, fresh;
+  ASSERT_EQ(a.Setup(pr, tight), Status::kUnsolved);
+  ASSERT_EQ(a.Solve(), Status::kSolved);
+  const int it_tight = a.info().iterations;
+  const double obj_tight = a.info().objective;
+  ASSERT_EQ(a.UpdateSettings(loose), Status::kUnsolved) << a.info().message;
+  ASSERT_EQ(a.Solve(), Status::kSolved);
+  ASSERT_EQ(fresh.Setup(pr, loose), Status::kUnsolved);
+  ASSERT_EQ(fresh.Solve(), Status::kSolved);
+  EXPECT_EQ(a.info().iterations, fresh.info().iterations);
+  EXPECT_EQ(a.info().objective, fresh.info().objective);
+  EXPECT_EQ(a.solution().x, fresh.solution().x);
+  EXPECT_LT(a.info().iterations, it_tight);
+  ASSERT_EQ(a.UpdateSettings(tight), Status::kUnsolved);
+  ASSERT_EQ(a.Solve(), Status::kSolved);
+  EXPECT_EQ(a.info().iterations, it_tight);
+  EXPECT_EQ(a.info().objective, obj_tight);
+}
+
+TEST(Solver, UpdateSettingsRefusesStructuralFieldsAndBadValues) {
+  auto c = Small(8);
+  Solver solver;
+  EXPECT_EQ(solver.UpdateSettings(Settings()), Status::kInvalidInput);
+  EXPECT_NE(solver.info().message.find("Setup()"), std::string::npos);
+  ASSERT_EQ(solver.Setup(c.problem, Settings()), Status::kUnsolved);
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  const int iterations = solver.info().iterations;
+  auto refused = [&solver](const Settings& s, const char* field) {
+    EXPECT_EQ(solver.UpdateSettings(s), Status::kInvalidInput) << field;
+    EXPECT_NE(solver.info().message.find(field), std::string::npos)
+        << solver.info().message;
+  };
+  Settings s;
+  s.eliminate_bounds = !s.eliminate_bounds;
+  refused(s, "eliminate_bounds");
+  s = Settings();
+  s.condense_socs = !s.condense_socs;
+  refused(s, "condense_socs");
+  s = Settings();
+  s.kkt_backend = "eigen";
+  refused(s, "kkt_backend");
+  s = Settings();
+  s.equilibrate = false;
+  refused(s, "equilibrate");
+  s = Settings();
+  s.soc_expansion_min_dim = 5;
+  refused(s, "soc_expansion_min_dim");
+  s = Settings();
+  s.tol_feas = -1.0;
+  refused(s, "tol_feas");
+  // The refused updates left the settings as they were.
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  EXPECT_EQ(solver.info().iterations, iterations);
+  // A larger iteration limit than at Setup() is honoured and recorded.
+  s = Settings();
+  s.max_iterations = 300;
+  ASSERT_EQ(solver.UpdateSettings(s), Status::kUnsolved);
+  s.max_iterations = 2;
+  ASSERT_EQ(solver.UpdateSettings(s), Status::kUnsolved);
+  EXPECT_EQ(solver.Solve(), Status::kMaxIterations);
+  EXPECT_EQ(solver.info().iterations, 2);
+}
+
 TEST(Solver, LpWithoutQuadraticAndWithoutConstraints) {
   // min (x - 1)^2 with no constraint at all: m = p = 0.
   Problem pr;
