@@ -285,6 +285,18 @@ int main(int argc, char** argv) {
       }
       cases.push_back({std::string("rcam ") + f, "scp", cf.problem});
     }
+    // Subproblems of the eVTOL SCP loop (tests/data/conic/scp), scenario 1.
+    for (const char* f : {"s1_p5_it1", "s1_p5_it6", "s1_p5_it11"}) {
+      ProblemFile pf;
+      const std::string err = ReadQpsocFile(
+          std::string(VERTIPLAN_TEST_DATA_DIR) + "/conic/scp/" + f + ".txt.gz",
+          &pf);
+      if (!err.empty()) {
+        std::fprintf(stderr, "%s\n", err.c_str());
+        return 1;
+      }
+      cases.push_back({std::string("evtol ") + f, "scp", pf.problem});
+    }
   }  // built-in cases
   if (o.kernels) {
     std::printf(

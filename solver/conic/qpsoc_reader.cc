@@ -1,5 +1,7 @@
 #include "solver/conic/qpsoc_reader.h"
 
+#include "solver/conic/gzip_reader.h"
+
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -132,8 +134,11 @@ std::string ReadQpsoc(std::istream& in, ProblemFile* out) {
 }
 
 std::string ReadQpsocFile(const std::string& path, ProblemFile* out) {
-  std::ifstream f(path);
-  if (!f) return "cannot open " + path;
+  std::string text;
+  if (std::string err = ReadMaybeGzippedFile(path, &text); !err.empty()) {
+    return err;
+  }
+  std::istringstream f(text);
   return ReadQpsoc(f, out);
 }
 

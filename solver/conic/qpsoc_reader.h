@@ -19,6 +19,7 @@ struct ProblemFile {
 // Reads the QPSOC text format (see tests/data/testsets/README.md). Returns ""
 // or an error message naming the section.
 std::string ReadQpsoc(std::istream& in, ProblemFile* out);
+// A path ending in ".gz" is decompressed first.
 std::string ReadQpsocFile(const std::string& path, ProblemFile* out);
 
 }  // namespace vertiplan::conic

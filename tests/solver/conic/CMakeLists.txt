@@ -42,6 +42,10 @@ vertiplan_add_gtest(NAME conic_qpsoc_writer_test
   SOURCES qpsoc_writer_test.cc
   LIBS conic_test_support
   LABELS conic)
+vertiplan_add_gtest(NAME conic_scp_subproblems_test
+  SOURCES scp_subproblems_test.cc
+  LIBS conic_test_support
+  LABELS conic)
 vertiplan_add_gtest(NAME conic_rcam_subproblems_test
   SOURCES rcam_subproblems_test.cc
   LIBS conic_test_support
