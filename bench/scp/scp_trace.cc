@@ -57,19 +57,21 @@ int main(int argc, char** argv) {
   const auto out = vertiplan::missions::SolveCruiseDescent(spec, opt);
   std::printf(
       "it form radius     rho        acc max_defect conic_status  ipm  "
-      "conic_ms kkt_dim kkt_nnz factor_nnz tolerance abandoned\n");
+      "conic_ms kkt_dim kkt_nnz factor_nnz tolerance abandoned cost "
+      "dyn_defect path_viol\n");
   int ipm = 0;
   for (const auto& h : out.scp.history) {
     ipm += h.subproblem_iterations;
     std::printf(
         "%2d %d%d   %.3e %+.3e %d   %.2e   %-13s %3d  %7.3f %7d %7ld %10ld "
-        "%.1e %d\n",
+        "%.1e %d %.9e %.2e %.2e\n",
         h.iteration, h.soft_defects, h.soft_path_rows, h.radius_factor, h.rho,
         h.accepted, h.max_defect,
         std::string(vertiplan::conic::ToString(h.subproblem_status)).c_str(),
         h.subproblem_iterations, 1e3 * h.subproblem_time_s,
         h.subproblem_kkt_dim, h.subproblem_kkt_nnz, h.subproblem_factor_nnz,
-        h.subproblem_tolerance, h.subproblem_abandoned);
+        h.subproblem_tolerance, h.subproblem_abandoned, h.cost,
+        h.max_dynamics_defect, h.max_path_violation);
   }
   std::printf(
       "t at TOD %.1f s, terminal error %.2g m %.2g m/s, max bound violation "

@@ -195,6 +195,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   Eigen::VectorXd path_rows(tr.num_path_rows());
   double r = 1.0;  // radius relative to options.radius_factor * baseline
   double merit_bar = 0.0;
+  double l1_bar = 0.0;  // l1 defect of the reference (its merit's penalty)
   double cost_bar = 0.0;
   double maxdef_bar = 0.0;
   double last_dyn = 0.0, last_path = 0.0;  // parts of maxdef_bar
@@ -267,6 +268,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       maxdef_bar = e.max();
       last_dyn = e.max_dyn;
       last_path = e.max_path;
+      l1_bar = e.l1;
       merit_bar = cost_bar / js + lambda * e.l1;
       first = false;
     }
@@ -382,8 +384,16 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       rec.rho = predicted > tiny ? actual / predicted
                                  : (actual >= -tiny ? 1.0 : -1.0);
       const bool defect_ok = maxdef_c <= options.defect_tolerance;
-      const bool flat = predicted <= options.merit_tolerance *
-                                         std::max(1.0, std::abs(merit_bar));
+      const double flat_tol =
+          options.merit_tolerance * std::max(1.0, std::abs(merit_bar));
+      // At a reference within the defect tolerance, the penalty on its
+      // residual defects is not a decrease a step can realise: the model
+      // (linearised defects met to the conic tolerance) predicts their
+      // removal, every step leaves defects of the same size, and the ratio
+      // is noise. Flat then means that the cost part of the prediction is.
+      const bool flat = predicted <= flat_tol ||
+                        (maxdef_bar <= options.defect_tolerance &&
+                         std::abs(predicted - lambda * l1_bar) <= flat_tol);
       rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
       converged = rec.accepted && defect_ok && (step_ok || flat);
       if (converged && !accurate) {
@@ -448,6 +458,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       last_dyn = ec.max_dyn;
       last_path = ec.max_path;
       merit_bar = rec.merit;
+      l1_bar = ec.l1;
       if (!converged) {
         t0 = Clock::now();
         tr.Linearize(zbar);

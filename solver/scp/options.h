@@ -36,7 +36,9 @@ struct Options {
   double virtual_control_weight = 1e3;  // on the scaled l1 defect
   double defect_tolerance = 1e-8;       // max scaled |defect| to converge
   // Converged also when the model predicts less merit decrease than this
-  // (relative to the merit) and the defects are within tolerance.
+  // (relative to the merit) and the defects are within tolerance; at a
+  // reference already within defect_tolerance, less decrease of its cost
+  // part (the penalty on residual defects below the tolerance is noise).
   double merit_tolerance = 1e-7;
   double rho0 = 0.0;    // below: reject the step and shrink
   double rho1 = 0.25;   // below: accept and shrink
@@ -59,7 +61,10 @@ struct Options {
   // in (defect_tolerance, endgame_defect], the radius is capped so that the
   // step's second-order defect, modelled as c r^2 from this step, is
   // endgame_safety * defect_tolerance. endgame_defect = 0 disables it.
-  double endgame_defect = 1e-5;
+  // 2e-5 rather than 1e-5: scenario 1's sixth step leaves 1.7e-5, and at
+  // 1e-5 the loop went on at a larger radius into a rejected step and three
+  // polishing iterations (11 instead of 8; docs/scp.md, "Endgame").
+  double endgame_defect = 2e-5;
   double endgame_safety = 0.25;
   // Proximal term w * sum (xhat - xhat_bar)^2 over the scaled states of all
   // nodes (robust mode): damps drift along nearly flat cost directions,

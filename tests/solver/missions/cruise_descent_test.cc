@@ -157,18 +157,21 @@ TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
 }
 
 // Scenario 1 took 16 iterations before the rejection-shrink model and the
-// slacks on demand (docs/scp.md, "Benchmark"); its objective now stops
-// 1.6e-6 (relative) above the previous reference 4.217216838e9, scenario 2's
-// 7e-7 below 4.198324777e9: the valley along the transition time is flat and
-// where the loop stops in it depends on the radius history. The inexact
-// early subproblems (Options::inexact_defect_fraction) left these
-// objectives within 1e-7 and took one iteration off scenario 2, Problem 4
-// (16 -> 15).
+// slacks on demand (docs/scp.md, "Benchmark"), then 11 (Problem 5) and 12
+// (Problem 4) to 4.217223716e9 / 4.217223326e9 with endgame_defect = 1e-5.
+// With 2e-5 its endgame starts after the sixth step (defect 1.7e-5) and it
+// stops 2.0e-5 (relative) higher, 8 iterations in: the valley along the
+// transition time is flat, and where the loop stops in it depends on the
+// radius history (its floor, reached by 50 iterations at the full radius
+// without endgame, is about 4.21674e9: 1.2e-4 below the old stopping point,
+// 1.4e-4 below the new one). Scenario 2 is unchanged by it. The inexact early
+// subproblems (Options::inexact_defect_fraction) left these objectives
+// within 1e-7 and took one iteration off scenario 2, Problem 4 (16 -> 15).
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217223716e9, 11},
-        Reference{1, Convexification::kRelaxed, 4.217223326e9, 12},
+        Reference{1, Convexification::kQuadratic, 4.217308840e9, 8},
+        Reference{1, Convexification::kRelaxed, 4.217308716e9, 8},
         Reference{2, Convexification::kQuadratic, 4.198321728e9, 16},
         Reference{2, Convexification::kRelaxed, 4.198322056e9, 15}));
 
@@ -186,6 +189,73 @@ int InteriorPointIterations(const scp::Result& r) {
   int n = 0;
   for (const scp::IterationRecord& h : r.history) n += h.subproblem_iterations;
   return n;
+}
+
+// Endgame (Options::endgame_defect): after an accepted step whose defect is
+// at most endgame_defect, the radius is capped so that the next step's
+// second-order defect is within the tolerance. Scenario 1's sixth step
+// leaves a defect of 1.7e-5: with the default 2e-5 the next radius is about
+// 1e-2 of the last one and the run converges two iterations later; at 1e-5
+// it went on at twice the radius into a rejected step (a bulge over z_max)
+// and polished at tiny radii (11 iterations).
+TEST(CruiseDescent, EndgameStartsAfterTheSixthStepOfScenario1) {
+  const CruiseDescentSetup s =
+      BuildCruiseDescent(Spec(1, Convexification::kQuadratic));
+  const ocp::MultiPhaseProblem p =
+      WithoutImpliedControlBounds(s.problem, false);
+  transcription::FirstOrderHold tr(p, s.mesh);
+  scp::Options o = RobustOptions(s);
+  ASSERT_EQ(o.endgame_defect, 2e-5);
+  const scp::Result r = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+  o.endgame_defect = 1e-5;
+  const scp::Result r1 = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+  ASSERT_EQ(r.status, scp::Status::kConverged) << r.message;
+  ASSERT_EQ(r1.status, scp::Status::kConverged) << r1.message;
+  ASSERT_GE(r.history.size(), 7u);
+  const scp::IterationRecord& sixth = r.history[5];
+  EXPECT_TRUE(sixth.accepted);
+  EXPECT_GT(sixth.max_dynamics_defect, 1e-5);
+  EXPECT_LE(sixth.max_defect, 2e-5);
+  // The cap: r sqrt(0.25 tolerance / defect).
+  EXPECT_NEAR(
+      r.history[6].radius_factor,
+      sixth.radius_factor * std::sqrt(o.endgame_safety * o.defect_tolerance /
+                                      sixth.max_dynamics_defect),
+      1e-12);
+  for (const scp::IterationRecord& h : r.history) {
+    EXPECT_TRUE(h.accepted) << "iteration " << h.iteration;
+  }
+  EXPECT_EQ(r.iterations, 8);
+  EXPECT_EQ(r1.iterations, 11);
+  EXPECT_LT(r.max_defect, o.defect_tolerance);
+  EXPECT_NEAR(r.cost / r1.cost, 1.0, 5e-5);
+}
+
+// A stopping tolerance (65) of 1 mm, 1 mm/s and 1 ms is below what the
+// smallest trust region (min_radius_factor) lets a step show: the loop ends
+// at a reference within the defect tolerance where every step's ratio is
+// noise (the model predicts the removal of residual defects below the
+// tolerance, every step leaves as much). The flatness test then looks at
+// the cost part of the prediction, and the run converges instead of
+// shrinking its trust region away (trust_region_collapsed before).
+TEST(CruiseDescent, TightStoppingToleranceConvergesOnTheFlatModel) {
+  for (int scenario : {1, 2}) {
+    CruiseDescentSolveOptions o;
+    o.tolerance = 1e-3;
+    const CruiseDescentOutcome out =
+        SolveCruiseDescent(Spec(scenario, Convexification::kRelaxed), o);
+    ASSERT_EQ(out.scp.status, scp::Status::kConverged)
+        << "scenario " << scenario << ": " << out.scp.message;
+    EXPECT_TRUE(out.certified) << out.certificate.message;
+    EXPECT_LT(out.scp.max_defect, 1e-8);
+    EXPECT_LE(out.scp.iterations, 20);
+    // The last step did not meet the 1 mm test on its own: the flat model
+    // stopped the run.
+    const scp::IterationRecord& last = out.scp.history.back();
+    const bool within = last.step_state.maxCoeff() <= 1e-3 &&
+                        last.step_duration.maxCoeff() <= 1e-3;
+    EXPECT_FALSE(last.accepted && within) << "scenario " << scenario;
+  }
 }
 
 // Scenario 2's hard subproblem at iteration 13 is nearly infeasible (its
