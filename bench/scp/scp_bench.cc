@@ -34,14 +34,22 @@ vertiplan::scp::Options EngineOptions(
   return o;
 }
 
+// main_endgame: the endgame threshold before 2e-5 (1e-5), an in-run
+// baseline of the iteration policy.
 void Run(benchmark::State& state, int scenario, Convexification conv,
-         vertiplan::scp::Mode mode, bool exact_subproblems = false) {
+         vertiplan::scp::Mode mode, bool exact_subproblems = false,
+         bool main_endgame = false) {
   CruiseDescentSpec spec = scenario == 1 ? CruiseDescentSpec::Scenario1()
                                          : CruiseDescentSpec::Scenario2();
   spec.convexification = conv;
   CruiseDescentSolveOptions opt;
   opt.mode = mode;
   opt.exact_subproblems = exact_subproblems;
+  if (main_endgame) {
+    opt.adjust_engine = [](vertiplan::scp::Options* o) {
+      o->endgame_defect = 1e-5;
+    };
+  }
   if (mode == vertiplan::scp::Mode::kPaper) opt.max_iterations = 30;
   double assemble = 0, setup = 0, solve = 0, eval = 0, scp_total = 0;
   int iterations = 0, ipm = 0;
@@ -97,6 +105,14 @@ void BM_Scenario2QuadraticExact(benchmark::State& s) {
 }
 void BM_Scenario2RelaxedExact(benchmark::State& s) {
   Run(s, 2, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust, true);
+}
+void BM_Scenario1QuadraticEndgame1e5(benchmark::State& s) {
+  Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kRobust, false,
+      true);
+}
+void BM_Scenario1RelaxedEndgame1e5(benchmark::State& s) {
+  Run(s, 1, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust, false,
+      true);
 }
 void BM_Scenario1QuadraticPaper30(benchmark::State& s) {
   Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kPaper);
@@ -165,7 +181,13 @@ BENCHMARK(BM_Scenario1QuadraticMainDefaults)
 BENCHMARK(BM_Scenario1QuadraticExact)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+BENCHMARK(BM_Scenario1QuadraticEndgame1e5)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario1Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Scenario1RelaxedEndgame1e5)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 BENCHMARK(BM_Scenario1RelaxedExact)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);

@@ -86,6 +86,7 @@ CruiseDescentOutcome SolveCruiseDescent(const CruiseDescentSpec& spec,
     so.inexact_defect_fraction = 0.0;
     so.nearly_infeasible_min_iterations = 0;
   }
+  if (opt.adjust_engine) opt.adjust_engine(&so);
   scp::Control ctl = control;
   if (relaxed && !ctl.diagnostic) {
     ctl.diagnostic = [&](const Eigen::VectorXd& z) {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -29,6 +30,9 @@ struct CruiseDescentSolveOptions {
   // inexact_defect_fraction = 0, nearly_infeasible_min_iterations = 0): the
   // loop as it was before those, for comparison. Default false.
   bool exact_subproblems = false;
+  // Applied last to the engine options this function sets up (benchmarks:
+  // earlier defaults as in-run baselines). Empty: none.
+  std::function<void(scp::Options*)> adjust_engine;
   // A converged plan of a similar request (same phases), re-meshed and
   // rescaled onto this one as the initial guess (solver/guess/remesh.h).
   const ocp::Trajectory* warm_start = nullptr;

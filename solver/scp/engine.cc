@@ -218,11 +218,17 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     double cost = 0.0, l1 = 0.0, max_dyn = 0.0, max_path = 0.0;
     double max() const { return std::max(max_dyn, max_path); }
   };
-  auto evaluate = [&](const Eigen::VectorXd& z) {
+  // A candidate's evaluation also linearises it (held back until it is
+  // accepted: Transcription::AcceptCandidate), from the same propagation.
+  auto evaluate = [&](const Eigen::VectorXd& z, bool candidate) {
     const Clock::time_point t0 = Clock::now();
     Eval e;
     e.cost = tr.Cost(z);
-    tr.DefectsAndPathRows(z, defects, path_rows);
+    if (candidate) {
+      tr.EvaluateCandidate(z, defects, path_rows);
+    } else {
+      tr.DefectsAndPathRows(z, defects, path_rows);
+    }
     const Eigen::VectorXd& ds = sub->defect_row_scale();
     for (Eigen::Index i = 0; i < defects.size(); ++i) {
       const double d = std::abs(defects[i] * ds[i]);
@@ -263,7 +269,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     res.timings.linearize_assemble_s += rec.assemble_time_s;
     const double js = sub->cost_scale();
     if (first) {
-      const Eval e = evaluate(zbar);
+      const Eval e = evaluate(zbar, false);
       cost_bar = e.cost;
       maxdef_bar = e.max();
       last_dyn = e.max_dyn;
@@ -363,7 +369,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     double box_fraction = 1.0;
     MeasureStep(tr.layout(), zc, zbar, options, radius, &rec, &step_ok,
                 &box_fraction);
-    const Eval ec = evaluate(zc);
+    const Eval ec = evaluate(zc, true);
     const double cost_c = ec.cost, maxdef_c = ec.max();
     rec.cost = cost_c;
     rec.max_defect = maxdef_c;
@@ -461,7 +467,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       l1_bar = ec.l1;
       if (!converged) {
         t0 = Clock::now();
-        tr.Linearize(zbar);
+        tr.AcceptCandidate();
         res.timings.linearize_assemble_s += Seconds(t0, Clock::now());
       }
     }

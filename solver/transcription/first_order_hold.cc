@@ -37,6 +37,7 @@ FirstOrderHold::FirstOrderHold(const ocp::MultiPhaseProblem& problem,
                    Eigen::MatrixXd::Zero(na, nu), Eigen::MatrixXd::Zero(na, nu),
                    Eigen::VectorXd::Zero(na)};
     iv_.emplace_back(n, blank);
+    iv_candidate_.emplace_back(n, blank);
     path_offset_.push_back(num_path_rows_);
     if (opt_.ctcs) num_path_rows_ += n - 1;
     std::vector<double> margin(n, 0.0);
@@ -102,6 +103,18 @@ void FirstOrderHold::Propagate(int p, const Eigen::VectorXd& z, int i,
 }
 
 void FirstOrderHold::Linearize(const Eigen::VectorXd& z) {
+  LinearizeInto(z, iv_, nullptr, nullptr);
+}
+
+void FirstOrderHold::EvaluateCandidate(const Eigen::VectorXd& z,
+                                       Eigen::Ref<Eigen::VectorXd> d,
+                                       Eigen::Ref<Eigen::VectorXd> g) {
+  LinearizeInto(z, iv_candidate_, d.data(), opt_.ctcs ? g.data() : nullptr);
+}
+
+void FirstOrderHold::LinearizeInto(const Eigen::VectorXd& z,
+                                   std::vector<std::vector<Interval>>& iv,
+                                   double* dd, double* gg) {
   for (int p = 0; p < layout_.num_phases(); ++p) {
     const int nx = layout_.nx(p);
     Work& w = work_[p];
@@ -109,7 +122,12 @@ void FirstOrderHold::Linearize(const Eigen::VectorXd& z) {
       Propagate(p, z, i, true, w);
       const double dtau = mesh_.tau[p][i] - mesh_.tau[p][i - 1];
       const FohInterval& o = w.out;
-      Interval& d = iv_[p][i];
+      if (dd) {
+        Eigen::Map<Eigen::VectorXd>(dd + defect_row(p, i), nx) =
+            z.segment(layout_.state(p, i), nx) - o.x_end;
+      }
+      if (gg) gg[path_row(p, i)] = PathRowValue(o.y_end.sum());
+      Interval& d = iv[p][i];
       // s = sigma dtau, so dF/dsigma = dtau dF/ds.
       d.F.head(nx) = o.x_end;
       d.Phi.topRows(nx) = o.A;

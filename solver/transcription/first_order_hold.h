@@ -63,6 +63,12 @@ class FirstOrderHold final : public Transcription {
   void DefectsAndPathRows(const Eigen::VectorXd& z,
                           Eigen::Ref<Eigen::VectorXd> d,
                           Eigen::Ref<Eigen::VectorXd> g) const override;
+  // The candidate's discretisation (variational equations) into a second
+  // cache, its defects and path rows from the same propagation.
+  void EvaluateCandidate(const Eigen::VectorXd& z,
+                         Eigen::Ref<Eigen::VectorXd> d,
+                         Eigen::Ref<Eigen::VectorXd> g) override;
+  void AcceptCandidate() override { iv_.swap(iv_candidate_); }
 
  private:
   struct Interval {
@@ -83,6 +89,11 @@ class FirstOrderHold final : public Transcription {
   // One propagation of every interval, writing the defects into d and the
   // path-row values into g where those are not null.
   void Flow(const Eigen::VectorXd& z, double* d, double* g) const;
+  // Linearize(z) into iv, and the defects and path-row values into d and g
+  // where those are not null.
+  void LinearizeInto(const Eigen::VectorXd& z,
+                     std::vector<std::vector<Interval>>& iv, double* d,
+                     double* g);
   void Propagate(int p, const Eigen::VectorXd& z, int i, bool full,
                  Work& w) const;
 
@@ -97,6 +108,7 @@ class FirstOrderHold final : public Transcription {
   std::vector<int> path_offset_;
   std::vector<std::vector<double>> margin_;  // per phase, per interval
   std::vector<std::vector<Interval>> iv_;
+  std::vector<std::vector<Interval>> iv_candidate_;  // EvaluateCandidate()
   std::vector<Eigen::MatrixXi> pattern_Phi_, pattern_Bu_;
   mutable std::vector<Work> work_;
 };

@@ -73,6 +73,19 @@ class Transcription {
     if (num_path_rows() > 0) PathRows(z, g);
   }
 
+  // A candidate's DefectsAndPathRows(z, d, g), with its linearisation held
+  // back: AcceptCandidate() then makes z the cached point, as Linearize(z)
+  // would, and until then the Emit* functions use the previous one. A
+  // shooting transcription gets both from one propagation, so that an
+  // accepted candidate is not propagated twice. The default evaluates now
+  // and linearises on acceptance.
+  virtual void EvaluateCandidate(const Eigen::VectorXd& z,
+                                 Eigen::Ref<Eigen::VectorXd> d,
+                                 Eigen::Ref<Eigen::VectorXd> g) {
+    DefectsAndPathRows(z, d, g);
+    candidate_ = z;
+  }
+  virtual void AcceptCandidate() { Linearize(candidate_); }
   // Integral over tau in [0, 1] of the running cost of phase p (0 without).
   double RunningIntegral(const Eigen::VectorXd& z, int p) const;
   // Cost = sum_p sigma_p * RunningIntegral(p) + Mayer terms.
@@ -91,6 +104,9 @@ class Transcription {
   Eigen::VectorXd scale_;
   std::vector<Eigen::VectorXd> weights_;
   std::vector<Eigen::MatrixXi> pattern_A_, pattern_B_;
+
+ private:
+  Eigen::VectorXd candidate_;  // EvaluateCandidate()'s point (default)
 };
 
 }  // namespace vertiplan::transcription

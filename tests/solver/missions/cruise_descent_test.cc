@@ -207,8 +207,11 @@ TEST(CruiseDescent, EndgameStartsAfterTheSixthStepOfScenario1) {
   scp::Options o = RobustOptions(s);
   ASSERT_EQ(o.endgame_defect, 2e-5);
   const scp::Result r = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
-  o.endgame_defect = 1e-5;
-  const scp::Result r1 = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
+  // The old threshold, through the mission's engine-options hook.
+  CruiseDescentSolveOptions old;
+  old.adjust_engine = [](scp::Options* e) { e->endgame_defect = 1e-5; };
+  const scp::Result r1 =
+      SolveCruiseDescent(Spec(1, Convexification::kQuadratic), old).scp;
   ASSERT_EQ(r.status, scp::Status::kConverged) << r.message;
   ASSERT_EQ(r1.status, scp::Status::kConverged) << r1.message;
   ASSERT_GE(r.history.size(), 7u);

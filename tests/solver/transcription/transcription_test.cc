@@ -215,6 +215,62 @@ TEST(FirstOrderHold, DefectJacobianMatchesFiniteDifferences) {
       missions::Convexification::kRelaxed);
 }
 
+// EvaluateCandidate() gives the candidate's defects and path rows as
+// DefectsAndPathRows() does, leaves the cached linearisation alone until
+// AcceptCandidate(), which then emits what Linearize(candidate) would.
+template <class T>
+void CandidateLinearisationIsHeldBackUntilAccepted() {
+  auto spec = missions::CruiseDescentSpec::Scenario1();
+  spec.cruise_segments = 5;
+  spec.descent_segments = 4;
+  const auto setup = missions::BuildCruiseDescent(spec);
+  T tr(setup.problem, setup.mesh);
+  const VectorXd zbar = tr.FromTrajectory(setup.guess);
+  VectorXd zc = zbar;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-0.005, 0.005);
+  for (int i = 0; i < zc.size(); ++i) zc[i] += U(rng) * tr.variable_scale()[i];
+  // Climb between the first two nodes: a path-row violation to carry.
+  zc[tr.layout().state(0, 0) + 3] = 2.0;
+  const int nd = tr.num_defects(), ng = tr.num_path_rows();
+  const int rows = nd + ng;
+  auto emit = [&](const VectorXd& at) {
+    DenseSink sink;
+    sink.J = MatrixXd::Zero(rows, tr.num_variables());
+    VectorXd rhs(rows);
+    tr.EmitLinearizedDefects(at, 0, sink, rhs.head(nd));
+    tr.EmitLinearizedPathRows(at, nd, sink, rhs.tail(ng));
+    MatrixXd out(rows, tr.num_variables() + 1);
+    out << sink.J, rhs;
+    return out;
+  };
+  tr.Linearize(zbar);
+  const MatrixXd at_bar = emit(zbar);
+  tr.Linearize(zc);
+  const MatrixXd at_c = emit(zc);
+  ASSERT_GT((at_c - at_bar).cwiseAbs().maxCoeff(), 1e-6);
+
+  tr.Linearize(zbar);
+  VectorXd d(nd), g(ng), d0(nd), g0(ng);
+  tr.EvaluateCandidate(zc, d, g);
+  tr.DefectsAndPathRows(zc, d0, g0);
+  EXPECT_LE((d - d0).cwiseAbs().maxCoeff(), 1e-12 * (1 + d0.norm()));
+  if (ng > 0) {
+    EXPECT_GT(g0.maxCoeff(), 0.0);
+    EXPECT_LE((g - g0).cwiseAbs().maxCoeff(), 1e-12 * (1 + g0.norm()));
+  }
+  EXPECT_EQ((emit(zbar) - at_bar).cwiseAbs().maxCoeff(), 0.0);
+  tr.AcceptCandidate();
+  EXPECT_EQ((emit(zc) - at_c).cwiseAbs().maxCoeff(), 0.0);
+}
+
+TEST(Trapezoidal, CandidateLinearisationIsHeldBackUntilAccepted) {
+  CandidateLinearisationIsHeldBackUntilAccepted<Trapezoidal>();
+}
+TEST(FirstOrderHold, CandidateLinearisationIsHeldBackUntilAccepted) {
+  CandidateLinearisationIsHeldBackUntilAccepted<FirstOrderHold>();
+}
+
 // Both row forms: on v (squared violation) and on sqrt(v) (the default).
 class PathRows : public ::testing::TestWithParam<bool> {};
 
