@@ -34,8 +34,8 @@ vertiplan::scp::Options EngineOptions(
   return o;
 }
 
-// main_endgame: the endgame threshold before 2e-5 (1e-5), an in-run
-// baseline of the iteration policy.
+// main_endgame: the endgame before 2e-5 / 0.15 (endgame_defect 1e-5,
+// endgame_safety 0.25), an in-run baseline of the iteration policy.
 void Run(benchmark::State& state, int scenario, Convexification conv,
          vertiplan::scp::Mode mode, bool exact_subproblems = false,
          bool main_endgame = false) {
@@ -48,6 +48,7 @@ void Run(benchmark::State& state, int scenario, Convexification conv,
   if (main_endgame) {
     opt.adjust_engine = [](vertiplan::scp::Options* o) {
       o->endgame_defect = 1e-5;
+      o->endgame_safety = 0.25;
     };
   }
   if (mode == vertiplan::scp::Mode::kPaper) opt.max_iterations = 30;
@@ -106,11 +107,11 @@ void BM_Scenario2QuadraticExact(benchmark::State& s) {
 void BM_Scenario2RelaxedExact(benchmark::State& s) {
   Run(s, 2, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust, true);
 }
-void BM_Scenario1QuadraticEndgame1e5(benchmark::State& s) {
+void BM_Scenario1QuadraticMainEndgame(benchmark::State& s) {
   Run(s, 1, Convexification::kQuadratic, vertiplan::scp::Mode::kRobust, false,
       true);
 }
-void BM_Scenario1RelaxedEndgame1e5(benchmark::State& s) {
+void BM_Scenario1RelaxedMainEndgame(benchmark::State& s) {
   Run(s, 1, Convexification::kRelaxed, vertiplan::scp::Mode::kRobust, false,
       true);
 }
@@ -181,11 +182,11 @@ BENCHMARK(BM_Scenario1QuadraticMainDefaults)
 BENCHMARK(BM_Scenario1QuadraticExact)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
-BENCHMARK(BM_Scenario1QuadraticEndgame1e5)
+BENCHMARK(BM_Scenario1QuadraticMainEndgame)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK(BM_Scenario1Quadratic)->Unit(benchmark::kMillisecond)->Iterations(3);
-BENCHMARK(BM_Scenario1RelaxedEndgame1e5)
+BENCHMARK(BM_Scenario1RelaxedMainEndgame)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 BENCHMARK(BM_Scenario1RelaxedExact)

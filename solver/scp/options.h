@@ -63,9 +63,12 @@ struct Options {
   // endgame_safety * defect_tolerance. endgame_defect = 0 disables it.
   // 2e-5 rather than 1e-5: scenario 1's sixth step leaves 1.7e-5, and at
   // 1e-5 the loop went on at a larger radius into a rejected step and three
-  // polishing iterations (11 instead of 8; docs/scp.md, "Endgame").
+  // polishing iterations (11 instead of 7). Safety 0.15 rather than 0.25:
+  // the defect left is not purely c r^2 (at 0.25 the capped step left
+  // 1.1e-8, one more iteration). Neutral on the Monte Carlo samples
+  // (docs/scp.md, "Iteration policy").
   double endgame_defect = 2e-5;
-  double endgame_safety = 0.25;
+  double endgame_safety = 0.15;
   // Proximal term w * sum (xhat - xhat_bar)^2 over the scaled states of all
   // nodes (robust mode): damps drift along nearly flat cost directions,
   // which otherwise leaves wiggles that bulge through state bounds between

@@ -158,9 +158,10 @@ TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
 
 // Scenario 1 took 16 iterations before the rejection-shrink model and the
 // slacks on demand (docs/scp.md, "Benchmark"), then 11 (Problem 5) and 12
-// (Problem 4) to 4.217223716e9 / 4.217223326e9 with endgame_defect = 1e-5.
-// With 2e-5 its endgame starts after the sixth step (defect 1.7e-5) and it
-// stops 2.0e-5 (relative) higher, 8 iterations in: the valley along the
+// (Problem 4) to 4.217223716e9 / 4.217223326e9 with endgame_defect = 1e-5
+// and endgame_safety = 0.25. With 2e-5 and 0.15 its endgame starts after the
+// sixth step (defect 1.7e-5) and it stops 2.0e-5 (relative) higher, 7
+// iterations in: the valley along the
 // transition time is flat, and where the loop stops in it depends on the
 // radius history (its floor, reached by 50 iterations at the full radius
 // without endgame, is about 4.21674e9: 1.2e-4 below the old stopping point,
@@ -170,8 +171,8 @@ TEST(CruiseDescent, SlacksOnDemandAgreeWithSlacksThroughout) {
 INSTANTIATE_TEST_SUITE_P(
     BothScenarios, RobustRegression,
     ::testing::Values(
-        Reference{1, Convexification::kQuadratic, 4.217308840e9, 8},
-        Reference{1, Convexification::kRelaxed, 4.217308716e9, 8},
+        Reference{1, Convexification::kQuadratic, 4.217309300e9, 7},
+        Reference{1, Convexification::kRelaxed, 4.217309194e9, 7},
         Reference{2, Convexification::kQuadratic, 4.198321728e9, 16},
         Reference{2, Convexification::kRelaxed, 4.198322056e9, 15}));
 
@@ -194,10 +195,10 @@ int InteriorPointIterations(const scp::Result& r) {
 // Endgame (Options::endgame_defect): after an accepted step whose defect is
 // at most endgame_defect, the radius is capped so that the next step's
 // second-order defect is within the tolerance. Scenario 1's sixth step
-// leaves a defect of 1.7e-5: with the default 2e-5 the next radius is about
-// 1e-2 of the last one and the run converges two iterations later; at 1e-5
-// it went on at twice the radius into a rejected step (a bulge over z_max)
-// and polished at tiny radii (11 iterations).
+// leaves a defect of 1.7e-5: with the default 2e-5 (safety 0.15) the next
+// radius is about 1e-2 of the last one and that step converges; with the
+// old 1e-5 (and 0.25) the loop went on at twice the radius into a rejected
+// step (a bulge over z_max) and polished at tiny radii (11 iterations).
 TEST(CruiseDescent, EndgameStartsAfterTheSixthStepOfScenario1) {
   const CruiseDescentSetup s =
       BuildCruiseDescent(Spec(1, Convexification::kQuadratic));
@@ -206,10 +207,14 @@ TEST(CruiseDescent, EndgameStartsAfterTheSixthStepOfScenario1) {
   transcription::FirstOrderHold tr(p, s.mesh);
   scp::Options o = RobustOptions(s);
   ASSERT_EQ(o.endgame_defect, 2e-5);
+  ASSERT_EQ(o.endgame_safety, 0.15);
   const scp::Result r = scp::Solve(tr, tr.FromTrajectory(s.guess), o);
   // The old threshold, through the mission's engine-options hook.
   CruiseDescentSolveOptions old;
-  old.adjust_engine = [](scp::Options* e) { e->endgame_defect = 1e-5; };
+  old.adjust_engine = [](scp::Options* e) {
+    e->endgame_defect = 1e-5;
+    e->endgame_safety = 0.25;
+  };
   const scp::Result r1 =
       SolveCruiseDescent(Spec(1, Convexification::kQuadratic), old).scp;
   ASSERT_EQ(r.status, scp::Status::kConverged) << r.message;
@@ -228,7 +233,7 @@ TEST(CruiseDescent, EndgameStartsAfterTheSixthStepOfScenario1) {
   for (const scp::IterationRecord& h : r.history) {
     EXPECT_TRUE(h.accepted) << "iteration " << h.iteration;
   }
-  EXPECT_EQ(r.iterations, 8);
+  EXPECT_EQ(r.iterations, 7);
   EXPECT_EQ(r1.iterations, 11);
   EXPECT_LT(r.max_defect, o.defect_tolerance);
   EXPECT_NEAR(r.cost / r1.cost, 1.0, 5e-5);
