@@ -11,6 +11,10 @@
 // exact: robust with every subproblem solved in full
 // (CruiseDescentSolveOptions::exact_subproblems). SCP_TRACE_CONIC=1 in the
 // environment adds the conic solver's per-iteration lines on stderr.
+// SCP_TRACE_SET="name=value,..." overrides engine options (scp::Options,
+// by their field names; those listed in kSettable below), e.g.
+//   SCP_TRACE_SET=endgame_defect=1e-5,endgame_safety=0.25 (main's endgame)
+// and SCP_TRACE_TOLERANCE=t sets every component of the stopping test (65).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +22,53 @@
 #include <string>
 
 #include "solver/missions/cruise_descent_solve.h"
+
+namespace {
+
+struct Settable {
+  const char* name;
+  double vertiplan::scp::Options::*field;
+};
+constexpr Settable kSettable[] = {
+    {"endgame_defect", &vertiplan::scp::Options::endgame_defect},
+    {"endgame_safety", &vertiplan::scp::Options::endgame_safety},
+    {"rho1", &vertiplan::scp::Options::rho1},
+    {"rho2", &vertiplan::scp::Options::rho2},
+    {"merit_tolerance", &vertiplan::scp::Options::merit_tolerance},
+    {"proximal_weight", &vertiplan::scp::Options::proximal_weight},
+    {"inexact_defect_fraction",
+     &vertiplan::scp::Options::inexact_defect_fraction},
+    {"inexact_max_tolerance", &vertiplan::scp::Options::inexact_max_tolerance},
+    {"rejection_exponent", &vertiplan::scp::Options::rejection_exponent},
+};
+
+// Applies "name=value,..." to o; false (with a message) on an unknown name.
+bool ApplySettings(const std::string& list, vertiplan::scp::Options* o) {
+  size_t at = 0;
+  while (at < list.size()) {
+    size_t end = list.find(',', at);
+    if (end == std::string::npos) end = list.size();
+    const std::string item = list.substr(at, end - at);
+    at = end + 1;
+    const size_t eq = item.find('=');
+    bool found = false;
+    for (const Settable& s : kSettable) {
+      if (eq != std::string::npos && item.compare(0, eq, s.name) == 0 &&
+          std::strlen(s.name) == eq) {
+        o->*s.field = std::atof(item.c_str() + eq + 1);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::fprintf(stderr, "SCP_TRACE_SET: unknown setting '%s'\n",
+                   item.c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using vertiplan::missions::Convexification;
@@ -54,6 +105,17 @@ int main(int argc, char** argv) {
   opt.exact_subproblems = mode == "exact";
   opt.radius_factor = radius;
   if (std::getenv("SCP_TRACE_CONIC")) opt.conic.verbosity = 2;
+  if (const char* t = std::getenv("SCP_TRACE_TOLERANCE")) {
+    opt.tolerance = std::atof(t);
+  }
+  if (const char* set = std::getenv("SCP_TRACE_SET")) {
+    vertiplan::scp::Options probe;
+    if (!ApplySettings(set, &probe)) return 2;
+    const std::string list = set;
+    opt.adjust_engine = [list](vertiplan::scp::Options* o) {
+      ApplySettings(list, o);
+    };
+  }
   const auto out = vertiplan::missions::SolveCruiseDescent(spec, opt);
   std::printf(
       "it form radius     rho        acc max_defect conic_status  ipm  "
