@@ -86,7 +86,9 @@ struct Timings {
   double linearize_assemble_s = 0.0;
   double conic_setup_s = 0.0;
   double conic_solve_s = 0.0;
-  double evaluate_s = 0.0;  // nonlinear cost/defects of candidates
+  // Nonlinear cost/defects of candidates, and their linearisation where the
+  // transcription computes both at once (Transcription::EvaluateCandidate).
+  double evaluate_s = 0.0;
   double total_s = 0.0;
 };
 
