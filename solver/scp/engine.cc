@@ -195,6 +195,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   Eigen::VectorXd path_rows(tr.num_path_rows());
   double r = 1.0;  // radius relative to options.radius_factor * baseline
   double merit_bar = 0.0;
+  double l1_bar = 0.0;  // l1 defect of the reference (its merit's penalty)
   double cost_bar = 0.0;
   double maxdef_bar = 0.0;
   double last_dyn = 0.0, last_path = 0.0;  // parts of maxdef_bar
@@ -217,11 +218,17 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     double cost = 0.0, l1 = 0.0, max_dyn = 0.0, max_path = 0.0;
     double max() const { return std::max(max_dyn, max_path); }
   };
-  auto evaluate = [&](const Eigen::VectorXd& z) {
+  // A candidate's evaluation also linearises it (held back until it is
+  // accepted: Transcription::AcceptCandidate), from the same propagation.
+  auto evaluate = [&](const Eigen::VectorXd& z, bool candidate) {
     const Clock::time_point t0 = Clock::now();
     Eval e;
     e.cost = tr.Cost(z);
-    tr.DefectsAndPathRows(z, defects, path_rows);
+    if (candidate) {
+      tr.EvaluateCandidate(z, defects, path_rows);
+    } else {
+      tr.DefectsAndPathRows(z, defects, path_rows);
+    }
     const Eigen::VectorXd& ds = sub->defect_row_scale();
     for (Eigen::Index i = 0; i < defects.size(); ++i) {
       const double d = std::abs(defects[i] * ds[i]);
@@ -262,11 +269,12 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     res.timings.linearize_assemble_s += rec.assemble_time_s;
     const double js = sub->cost_scale();
     if (first) {
-      const Eval e = evaluate(zbar);
+      const Eval e = evaluate(zbar, false);
       cost_bar = e.cost;
       maxdef_bar = e.max();
       last_dyn = e.max_dyn;
       last_path = e.max_path;
+      l1_bar = e.l1;
       merit_bar = cost_bar / js + lambda * e.l1;
       first = false;
     }
@@ -361,7 +369,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
     double box_fraction = 1.0;
     MeasureStep(tr.layout(), zc, zbar, options, radius, &rec, &step_ok,
                 &box_fraction);
-    const Eval ec = evaluate(zc);
+    const Eval ec = evaluate(zc, true);
     const double cost_c = ec.cost, maxdef_c = ec.max();
     rec.cost = cost_c;
     rec.max_defect = maxdef_c;
@@ -382,8 +390,16 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       rec.rho = predicted > tiny ? actual / predicted
                                  : (actual >= -tiny ? 1.0 : -1.0);
       const bool defect_ok = maxdef_c <= options.defect_tolerance;
-      const bool flat = predicted <= options.merit_tolerance *
-                                         std::max(1.0, std::abs(merit_bar));
+      const double flat_tol =
+          options.merit_tolerance * std::max(1.0, std::abs(merit_bar));
+      // At a reference within the defect tolerance, the penalty on its
+      // residual defects is not a decrease a step can realise: the model
+      // (linearised defects met to the conic tolerance) predicts their
+      // removal, every step leaves defects of the same size, and the ratio
+      // is noise. Flat then means that the cost part of the prediction is.
+      const bool flat = predicted <= flat_tol ||
+                        (maxdef_bar <= options.defect_tolerance &&
+                         std::abs(predicted - lambda * l1_bar) <= flat_tol);
       rec.accepted = rec.rho >= options.rho0 || (step_ok && defect_ok);
       converged = rec.accepted && defect_ok && (step_ok || flat);
       if (converged && !accurate) {
@@ -448,9 +464,10 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
       last_dyn = ec.max_dyn;
       last_path = ec.max_path;
       merit_bar = rec.merit;
+      l1_bar = ec.l1;
       if (!converged) {
         t0 = Clock::now();
-        tr.Linearize(zbar);
+        tr.AcceptCandidate();
         res.timings.linearize_assemble_s += Seconds(t0, Clock::now());
       }
     }
