@@ -40,6 +40,7 @@ constexpr Settable kSettable[] = {
      &vertiplan::scp::Options::inexact_defect_fraction},
     {"inexact_max_tolerance", &vertiplan::scp::Options::inexact_max_tolerance},
     {"rejection_exponent", &vertiplan::scp::Options::rejection_exponent},
+    {"warm_start_weight", &vertiplan::scp::Options::warm_start_weight},
 };
 
 // Applies "name=value,..." to o; false (with a message) on an unknown name.

@@ -108,6 +108,10 @@ struct Solver::Impl {
   Vec qs, bs;
   Vec inv_d, inv_e;  // 1 / sc.d, 1 / sc.e
   bool data_dirty = true;
+  // Pending warm start (unscaled, as solution() returns it) and its weight.
+  bool warm_pending = false;
+  double warm_weight = 0.0;
+  Vec warm_x, warm_z, warm_s;  // z: [y; z] (p + m), s: cone rows (m)
 
   ConeSet cones;
   KktSystem kkt;
@@ -365,6 +369,22 @@ Status Solver::Impl::Run() {
   if (!InitialPoint()) {
     return finish(Status::kNumericalError,
                   "numerical error in the initial KKT solve");
+  }
+  if (warm_pending) {
+    // Convex combination of the scaled warm point and the cold start (after
+    // Skajaa, Andersen and Ye, warm-starting the homogeneous IPM): both in
+    // the cone, so the combination is interior for a weight below 1. The
+    // cold start's own factorisation is kept: with the unit point (0, e)
+    // instead, SCP runs lost their convergence (trust region collapsed).
+    warm_pending = false;
+    const double lw = warm_weight, lc = 1.0 - warm_weight;
+    for (int j = 0; j < n; ++j) x[j] = lw * warm_x[j] * inv_d[j] + lc * x[j];
+    for (int i = 0; i < nc; ++i) {
+      z[i] = lw * sc.c * warm_z[i] * inv_e[i] + lc * z[i];
+    }
+    for (int i = 0; i < m; ++i) {
+      s[p + i] = lw * warm_s[i] * sc.e[p + i] + lc * s[p + i];
+    }
   }
   const double nu = cones.degree();
   const double c = sc.c;
@@ -787,6 +807,10 @@ Status Solver::Setup(const Problem& problem, const Settings& settings) {
   im.sol.y.setZero(im.p);
   im.sol.z.setZero(m);
   im.sol.s.setZero(m);
+  im.warm_x.setZero(n);
+  im.warm_z.setZero(nc);
+  im.warm_s.setZero(m);
+  im.warm_pending = false;
   im.info.history.reserve(settings.max_iterations + 1);
   im.info.kkt_dim = im.kkt.dim();
   im.info.kkt_nnz = im.kkt.kkt_nnz();
@@ -854,6 +878,41 @@ Status Solver::UpdateSettings(const Settings& settings) {
       static_cast<size_t>(settings.max_iterations) + 1) {
     im.info.history.reserve(settings.max_iterations + 1);
   }
+  return Status::kUnsolved;
+}
+
+Status Solver::SetWarmStart(const Solution& start, double weight) {
+  Impl& im = *impl_;
+  auto bad = [&im](const char* msg) {
+    im.info.status = Status::kInvalidInput;
+    im.info.message = msg;
+    return Status::kInvalidInput;
+  };
+  if (!im.ready) return bad("SetWarmStart: Setup() has not succeeded");
+  if (!(weight >= 0.0 && weight < 1.0)) {
+    return bad("SetWarmStart: weight must be in [0, 1)");
+  }
+  if (start.x.size() != im.n || start.y.size() != im.p ||
+      start.z.size() != im.m || start.s.size() != im.m ||
+      !start.x.allFinite() || !start.y.allFinite() || !start.z.allFinite() ||
+      !start.s.allFinite()) {
+    return bad("SetWarmStart: x, y, z, s must be finite with sizes n, p, m, m");
+  }
+  // Roundoff on the boundary is allowed: the cold start's share moves the
+  // combination inside.
+  auto in_cone = [&im](const Vec& v) {
+    return im.cones.Margin(v.data()) >=
+           -1e-9 * std::max(1.0, v.lpNorm<Eigen::Infinity>());
+  };
+  if (im.m > 0 && (!in_cone(start.s) || !in_cone(start.z))) {
+    return bad("SetWarmStart: s and z must lie in the cone");
+  }
+  im.warm_x = start.x;
+  im.warm_z.head(im.p) = start.y;
+  im.warm_z.tail(im.m) = start.z;
+  im.warm_s = start.s;
+  im.warm_weight = weight;
+  im.warm_pending = weight > 0.0;
   return Status::kUnsolved;
 }
 

@@ -43,6 +43,13 @@ class Solver {
   // the previous settings stay. Does not allocate unless max_iterations grows.
   Status UpdateSettings(const Settings& settings);
 
+  // Starts the next Solve() (only that one) from weight * start + (1 -
+  // weight) * the cold start, start being a solution of a nearby problem as
+  // solution() returns it (e.g. the previous SCP subproblem's); s and z must
+  // lie in the cone. weight in [0, 1); 0 cancels a pending warm start. The
+  // cold start is still computed (one factorisation). Does not allocate.
+  Status SetWarmStart(const Solution& start, double weight);
+
   // Polled once per iteration; returning true cancels (status kCancelled).
   void SetCancelCallback(std::function<bool()> should_cancel);
 

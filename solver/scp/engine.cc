@@ -146,6 +146,8 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
   std::vector<std::optional<Subproblem>> forms(num_forms);
   std::vector<conic::Solver> solvers(num_forms);
   std::vector<char> solver_ready(num_forms, 0);
+  std::vector<char> warm_ok(num_forms,
+                            0);  // its last solution can start the next
   std::vector<conic::Settings> settings(num_forms, options.conic);
   for (int f = 0; f + 1 < num_forms; ++f) {
     // A hard form gets fewer interior-point iterations: one that needs
@@ -309,6 +311,11 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
                 : 0.0;
     force_accurate = false;
     t0 = Clock::now();
+    // From the previous subproblem of this form if it was solved, to the
+    // conic tolerances or to an inexact one (its iterate is interior).
+    if (robust && options.warm_start_weight > 0.0 && warm_ok[form]) {
+      solver.SetWarmStart(solver.solution(), options.warm_start_weight);
+    }
     st = solver.Solve();
     rec.subproblem_time_s = Seconds(t0, Clock::now());
     if (st == conic::Status::kCancelled) {
@@ -320,6 +327,7 @@ Result Solve(transcription::Transcription& tr, const Eigen::VectorXd& z0,
         rec.subproblem_abandoned = true;
       }
     }
+    warm_ok[form] = conic::IsSolved(st);
     const bool accurate = rec.subproblem_tolerance == 0.0;
     res.timings.conic_solve_s += rec.subproblem_time_s;
     rec.subproblem_status = st;

@@ -84,6 +84,9 @@ std::string Options::Validate(int num_phases) const {
   if (!(inexact_max_tolerance > 0 && inexact_max_tolerance <= 1e-2)) {
     return bad("inexact_max_tolerance", inexact_max_tolerance, "in (0, 1e-2]");
   }
+  if (!(warm_start_weight >= 0 && warm_start_weight < 1)) {
+    return bad("warm_start_weight", warm_start_weight, "in [0, 1)");
+  }
   if (nearly_infeasible_min_iterations < 0) {
     return bad("nearly_infeasible_min_iterations",
                nearly_infeasible_min_iterations, ">= 0");

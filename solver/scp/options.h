@@ -123,6 +123,18 @@ struct Options {
   // subproblems").
   double inexact_defect_fraction = 1e-3;
   double inexact_max_tolerance = 1e-6;
+  // Robust mode: each subproblem after the first of a form starts from this
+  // weight times the previous one's solution (solved to the conic
+  // tolerances or to an inexact one) plus the rest of the cold start
+  // (conic::Solver::SetWarmStart; after Skajaa, Andersen and Ye). 0 starts
+  // every subproblem cold. Measured (scp_trace, SCP_TRACE_SET=
+  // warm_start_weight=0 vs the default): interior-point iterations 87 -> 67,
+  // 103 -> 78, 174 -> 150, 180 -> 151 on scenario 1 P5 / P4 and scenario 2
+  // P5 / P4, same SCP iterations, certified, objectives within 3e-8; the
+  // Monte Carlo (300 runs at 5 % / 10 %) 168 / 134 converged against 167 /
+  // 134 cold. The optimal faces are degenerate, so a warm start returns
+  // another optimal point and moves the path slightly (docs/scp.md).
+  double warm_start_weight = 0.9;
   // Slacks on demand: a subproblem of a form without slacks whose
   // interior-point iterates show it nearly infeasible (primal residual
   // stalled or growing above tol_feas while complementarity converges; see

@@ -102,6 +102,13 @@ void CheckProblem(const Problem& pr, bool eliminate_bounds = false,
     solver.Solve();
   });
   EXPECT_EQ(n, 0);
+  // A warm start from the last solution (the SCP's next subproblem).
+  const Solution last = solver.solution();
+  n = AllocationsDuring([&] {
+    EXPECT_EQ(solver.SetWarmStart(last, 0.9), Status::kUnsolved);
+    solver.Solve();
+  });
+  EXPECT_EQ(n, 0);
   EXPECT_TRUE(IsSolved(solver.info().status)) << solver.info().message;
 }
 

@@ -272,6 +272,72 @@ TEST(Solver, UpdateSettingsRefusesStructuralFieldsAndBadValues) {
   EXPECT_EQ(solver.info().iterations, 2);
 }
 
+// A warm start from the solution of a nearby problem (the next SCP
+// subproblem's situation) reaches the same optimum, checked on the data, in
+// fewer iterations; it applies to one Solve() only.
+TEST(Solver, WarmStartFromANearbySolutionTakesFewerIterations) {
+  const Problem pr = bench::MakeOcpSocp({60, 4, 3, 5});
+  Problem near = pr;
+  near.q *= 1.01;
+  near.h.array() *= 1.005;
+  Solver solver, cold;
+  ASSERT_EQ(solver.Setup(pr, Settings()), Status::kUnsolved);
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  ASSERT_EQ(cold.Setup(near, Settings()), Status::kUnsolved);
+  ASSERT_EQ(cold.Solve(), Status::kSolved);
+  ASSERT_EQ(solver.UpdateLinearCost(near.q), Status::kUnsolved);
+  ASSERT_EQ(solver.UpdateConeRhs(near.h), Status::kUnsolved);
+  const Solution previous = solver.solution();
+  ASSERT_EQ(solver.SetWarmStart(previous, 0.99), Status::kUnsolved)
+      << solver.info().message;
+  ASSERT_EQ(solver.Solve(), Status::kSolved) << solver.info().message;
+  const int warm_iterations = solver.info().iterations;
+  EXPECT_LT(warm_iterations, cold.info().iterations);
+  EXPECT_NEAR(solver.info().objective, cold.info().objective,
+              1e-7 * std::max(1.0, std::abs(cold.info().objective)));
+  const auto rep = testing::CheckOptimality(near, solver.solution());
+  EXPECT_LT(rep.primal_eq, 1e-7);
+  EXPECT_LT(rep.primal_cone, 1e-7);
+  EXPECT_LT(rep.dual, 1e-7);
+  // The next Solve() starts cold again: the cold solver's iterations.
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  EXPECT_EQ(solver.info().iterations, cold.info().iterations);
+}
+
+TEST(Solver, WarmStartRefusesBadInput) {
+  auto c = Small(9);
+  Solver solver;
+  Solution empty;
+  EXPECT_EQ(solver.SetWarmStart(empty, 0.5), Status::kInvalidInput);
+  ASSERT_EQ(solver.Setup(c.problem, Settings()), Status::kUnsolved);
+  ASSERT_EQ(solver.Solve(), Status::kSolved);
+  Solution start = solver.solution();
+  EXPECT_EQ(solver.SetWarmStart(start, 1.0), Status::kInvalidInput);
+  EXPECT_NE(solver.info().message.find("weight"), std::string::npos);
+  EXPECT_EQ(solver.SetWarmStart(start, -0.1), Status::kInvalidInput);
+  EXPECT_EQ(solver.SetWarmStart(empty, 0.5), Status::kInvalidInput);
+  EXPECT_NE(solver.info().message.find("sizes"), std::string::npos);
+  Solution outside = start;
+  outside.s[0] = -1.0;  // an orthant row
+  EXPECT_EQ(solver.SetWarmStart(outside, 0.5), Status::kInvalidInput);
+  EXPECT_NE(solver.info().message.find("cone"), std::string::npos);
+  outside = start;
+  outside.x[0] = std::nan("");
+  EXPECT_EQ(solver.SetWarmStart(outside, 0.5), Status::kInvalidInput);
+  // From its own optimum the solver is solved again, and weight 0 is cold.
+  ASSERT_EQ(solver.SetWarmStart(start, 0.9), Status::kUnsolved);
+  EXPECT_EQ(solver.Solve(), Status::kSolved);
+  const int cold_iterations = [&] {
+    Solver fresh;
+    fresh.Setup(c.problem, Settings());
+    fresh.Solve();
+    return fresh.info().iterations;
+  }();
+  ASSERT_EQ(solver.SetWarmStart(start, 0.0), Status::kUnsolved);
+  EXPECT_EQ(solver.Solve(), Status::kSolved);
+  EXPECT_EQ(solver.info().iterations, cold_iterations);
+}
+
 TEST(Solver, LpWithoutQuadraticAndWithoutConstraints) {
   // min (x - 1)^2 with no constraint at all: m = p = 0.
   Problem pr;

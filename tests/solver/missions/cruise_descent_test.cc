@@ -314,6 +314,36 @@ TEST(CruiseDescent, NearlyInfeasibleHardFormIsGivenUpOnTheSamePath) {
 // solved in full, to the objective of the loop that solves every subproblem
 // in full (within 2e-6; measured 9e-8), with fewer interior-point
 // iterations.
+// Warm-started subproblems (scp::Options::warm_start_weight, on by default):
+// the same SCP iterations and end point as cold starts, with fewer
+// interior-point iterations, on both scenarios.
+TEST(CruiseDescent, WarmStartedSubproblemsTakeFewerInteriorPointIterations) {
+  for (int scenario : {1, 2}) {
+    const CruiseDescentSetup s =
+        BuildCruiseDescent(Spec(scenario, Convexification::kQuadratic));
+    const ocp::MultiPhaseProblem p =
+        WithoutImpliedControlBounds(s.problem, false);
+    transcription::FirstOrderHold tr(p, s.mesh);
+    scp::Options warm = RobustOptions(s);
+    ASSERT_GT(warm.warm_start_weight, 0.0);
+    scp::Options cold = warm;
+    cold.warm_start_weight = 0.0;
+    const scp::Result rw = scp::Solve(tr, tr.FromTrajectory(s.guess), warm);
+    const scp::Result rc = scp::Solve(tr, tr.FromTrajectory(s.guess), cold);
+    ASSERT_EQ(rw.status, scp::Status::kConverged) << rw.message;
+    ASSERT_EQ(rc.status, scp::Status::kConverged) << rc.message;
+    EXPECT_EQ(rw.iterations, rc.iterations) << "scenario " << scenario;
+    EXPECT_LT(InteriorPointIterations(rw), 0.9 * InteriorPointIterations(rc))
+        << "scenario " << scenario;
+    EXPECT_NEAR(rw.cost / rc.cost, 1.0, 1e-7);
+    EXPECT_LT(rw.max_defect, warm.defect_tolerance);
+    scp::Options bad = warm;
+    bad.warm_start_weight = 1.0;
+    EXPECT_NE(bad.Validate(2).find("warm_start_weight"), std::string::npos)
+        << bad.Validate(2);
+  }
+}
+
 TEST(CruiseDescent, InexactSubproblemsEarlyOnlyAndConvergedOnAnExactOne) {
   const CruiseDescentSetup s =
       BuildCruiseDescent(Spec(1, Convexification::kQuadratic));
