@@ -69,6 +69,13 @@ nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
   so.settings.print_level = o.print_level;
   so.settings.exact_hessian = exact;
   so.settings.differenced_hessian = o.differenced_hessian;
+  so.settings.bound_control_interpolant = o.bound_actuator_interpolants;
+  if (o.bound_actuator_interpolants) {
+    for (int i = 0; i < models::kNumActuators; ++i) {
+      so.settings.bound_integrator_states.emplace_back(models::kActuator0 + i,
+                                                       i);
+    }
+  }
   so.settings.mu_strategy = o.mu_strategy;
   so.settings.cancel = o.cancel;
   so.settings.deadline = o.deadline;

@@ -51,6 +51,12 @@ struct VtolSolveOptions {
   // on the load factors (with rate_penalty_w and body_rate_penalty_w at
   // 8000 W, docs/tiltwing.md), the certified take-off these defaults.
   VtolRowBackoff row_backoff;
+  // Keep the Hermite-Simpson interpolants of the actuators inside their
+  // Table 5 bounds between the collocation points, not only at them: the
+  // rates (quadratic controls, nlp::Settings::bound_control_interpolant) and
+  // the positions (cubics, bound_integrator_states). The certificate checks
+  // both on its dense grid.
+  bool bound_actuator_interpolants = false;
   // Second derivatives (true) or L-BFGS (false), per stage; L-BFGS was
   // measured not to converge on these problems.
   bool phase_exact_hessian = true;

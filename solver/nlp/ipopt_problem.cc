@@ -8,21 +8,28 @@ namespace vertiplan::nlp {
 IpoptProblem::IpoptProblem(transcription::Collocation& nlp,
                            const Settings& settings, Eigen::VectorXd start,
                            Eigen::VectorXd lambda, Eigen::VectorXd z_lower,
-                           Eigen::VectorXd z_upper, Result& result)
+                           Eigen::VectorXd z_upper,
+                           const InterpolantRows& extra,
+                           Eigen::VectorXd extra_lambda, Result& result)
     : nlp_(nlp),
       settings_(settings),
       start_(std::move(start)),
       lambda_(std::move(lambda)),
       z_lower_(std::move(z_lower)),
       z_upper_(std::move(z_upper)),
-      result_(result) {}
+      extra_(extra),
+      extra_lambda_(std::move(extra_lambda)),
+      result_(result) {
+  if (extra_lambda_.size() != extra_.size())
+    extra_lambda_.setZero(extra_.size());
+}
 
 bool IpoptProblem::get_nlp_info(Ipopt::Index& n, Ipopt::Index& m,
                                 Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                                 IndexStyleEnum& style) {
   n = nlp_.num_variables();
-  m = nlp_.num_constraints();
-  nnz_jac = nlp_.jacobian_nnz();
+  m = nlp_.num_constraints() + extra_.size();
+  nnz_jac = nlp_.jacobian_nnz() + 3 * extra_.size();
   nnz_h = nlp_.hessian_nnz();
   style = C_STYLE;
   return true;
@@ -42,6 +49,11 @@ bool IpoptProblem::get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l,
   put(vu, x_u);
   put(gl, g_l);
   put(gu, g_u);
+  const int m0 = nlp_.num_constraints();
+  for (int r = 0; r < extra_.size(); ++r) {
+    g_l[m0 + r] = std::clamp(extra_.lower[r], -1e19, 1e19);
+    g_u[m0 + r] = std::clamp(extra_.upper[r], -1e19, 1e19);
+  }
   return true;
 }
 
@@ -53,7 +65,10 @@ bool IpoptProblem::get_scaling_parameters(Ipopt::Number& obj_scaling,
   Eigen::VectorXd vs, gs;
   nlp_.Scales(vs, gs);
   for (Ipopt::Index i = 0; i < n; ++i) x_scaling[i] = 1.0 / vs[i];
-  for (Ipopt::Index i = 0; i < m; ++i) g_scaling[i] = 1.0 / gs[i];
+  const int m0 = nlp_.num_constraints();
+  for (Ipopt::Index i = 0; i < m0; ++i) g_scaling[i] = 1.0 / gs[i];
+  for (int r = 0; r < extra_.size(); ++r)
+    g_scaling[m0 + r] = 1.0 / extra_.scale[r];
   use_x_scaling = use_g_scaling = true;
   double j = std::abs(nlp_.Objective(start_.data()));
   obj_scaling = 1.0 / std::max(1.0, j);
@@ -72,8 +87,11 @@ bool IpoptProblem::get_starting_point(Ipopt::Index n, bool init_x,
     std::copy(z_upper_.data(), z_upper_.data() + n, z_U);
   }
   if (init_lambda) {
-    if (lambda_.size() != m) return false;
-    std::copy(lambda_.data(), lambda_.data() + m, lambda);
+    const int m0 = nlp_.num_constraints();
+    if (lambda_.size() != m0 || m != m0 + extra_.size()) return false;
+    std::copy(lambda_.data(), lambda_.data() + m0, lambda);
+    std::copy(extra_lambda_.data(), extra_lambda_.data() + extra_.size(),
+              lambda + m0);
   }
   return true;
 }
@@ -93,16 +111,20 @@ bool IpoptProblem::eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool,
 bool IpoptProblem::eval_g(Ipopt::Index, const Ipopt::Number* x, bool,
                           Ipopt::Index, Ipopt::Number* g) {
   nlp_.Constraints(x, g);
+  extra_.Evaluate(x, g + nlp_.num_constraints());
   return true;
 }
 
 bool IpoptProblem::eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool,
                               Ipopt::Index, Ipopt::Index, Ipopt::Index* rows,
                               Ipopt::Index* cols, Ipopt::Number* values) {
+  const int nnz0 = nlp_.jacobian_nnz();
   if (values == nullptr) {
     nlp_.JacobianStructure(rows, cols);
+    extra_.Structure(nlp_.num_constraints(), rows + nnz0, cols + nnz0);
   } else {
     nlp_.JacobianValues(x, values);
+    extra_.Values(x, values + nnz0);
   }
   return true;
 }
@@ -116,6 +138,7 @@ bool IpoptProblem::eval_h(Ipopt::Index, const Ipopt::Number* x, bool,
     nlp_.HessianStructure(rows, cols);
   } else {
     nlp_.HessianValues(x, obj_factor, lambda, values);
+    extra_.AddHessian(lambda + nlp_.num_constraints(), values);
   }
   return true;
 }
@@ -129,13 +152,20 @@ void IpoptProblem::finalize_solution(
   result_.x = Eigen::Map<const Eigen::VectorXd>(x, n);
   result_.z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
   result_.z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
-  result_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+  const int m0 = nlp_.num_constraints();
+  result_.lambda = Eigen::Map<const Eigen::VectorXd>(lambda, m0);
+  result_.lambda_interpolant =
+      Eigen::Map<const Eigen::VectorXd>(lambda + m0, m - m0);
   result_.objective = obj_value;
   Eigen::VectorXd vl, vu, gl, gu;
   nlp_.Bounds(vl, vu, gl, gu);
   double viol = 0.0;
-  for (Ipopt::Index i = 0; i < m; ++i) {
+  for (Ipopt::Index i = 0; i < m0; ++i) {
     viol = std::max({viol, gl[i] - g[i], g[i] - gu[i]});
+  }
+  for (int r = 0; r < extra_.size(); ++r) {
+    viol = std::max(
+        {viol, extra_.lower[r] - g[m0 + r], g[m0 + r] - extra_.upper[r]});
   }
   for (Ipopt::Index i = 0; i < n; ++i)
     viol = std::max({viol, vl[i] - x[i], x[i] - vu[i]});

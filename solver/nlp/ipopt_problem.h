@@ -2,6 +2,7 @@
 
 #include <IpTNLP.hpp>
 
+#include "solver/nlp/interpolant_rows.h"
 #include "solver/nlp/result.h"
 #include "solver/nlp/settings.h"
 #include "solver/transcription/collocation.h"
@@ -10,11 +11,15 @@ namespace vertiplan::nlp {
 
 // The transcribed NLP as an Ipopt TNLP. Records the iteration history, polls
 // the cancel callback every iteration and stores the final point into `result`.
+// The rows of `extra` (may be empty) follow the collocation's rows; their
+// multipliers start from `extra_lambda` (zeros if its size differs) and end in
+// result.lambda_interpolant (result.lambda holds the collocation's).
 class IpoptProblem final : public Ipopt::TNLP {
  public:
   IpoptProblem(transcription::Collocation& nlp, const Settings& settings,
                Eigen::VectorXd start, Eigen::VectorXd lambda,
                Eigen::VectorXd z_lower, Eigen::VectorXd z_upper,
+               const InterpolantRows& extra, Eigen::VectorXd extra_lambda,
                Result& result);
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
@@ -68,6 +73,8 @@ class IpoptProblem final : public Ipopt::TNLP {
   transcription::Collocation& nlp_;
   const Settings& settings_;
   Eigen::VectorXd start_, lambda_, z_lower_, z_upper_;
+  const InterpolantRows& extra_;
+  Eigen::VectorXd extra_lambda_;
   Result& result_;
   bool cancelled_ = false;
   bool deadline_passed_ = false;

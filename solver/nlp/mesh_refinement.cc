@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "solver/nlp/dual_transfer.h"
+#include "solver/nlp/interpolant_rows.h"
 #include "solver/nlp/interval_error.h"
 
 namespace vertiplan::nlp {
@@ -26,6 +27,17 @@ void WarmStart(const transcription::CollocationProblem& problem,
   InitialGuess g;
   if (!TransferDuals(from, solved.lambda, solved.z_lower, solved.z_upper, to,
                      g.lambda, g.z_lower, g.z_upper)) {
+    return;
+  }
+  const InterpolantRows rows_from =
+      InterpolantRows::Build(problem, from, settings.bound_control_interpolant,
+                             settings.bound_integrator_states);
+  const InterpolantRows rows_to =
+      InterpolantRows::Build(problem, to, settings.bound_control_interpolant,
+                             settings.bound_integrator_states);
+  if (rows_from.size() > 0 &&
+      !TransferInterpolantDuals(from, rows_from, solved.lambda_interpolant, to,
+                                rows_to, g.lambda_interpolant)) {
     return;
   }
   g.x = to.Pack(solved.solution);

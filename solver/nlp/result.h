@@ -39,8 +39,10 @@ struct Result {
   Timings timings;
   int num_variables = 0, num_constraints = 0, jacobian_nnz = 0, hessian_nnz = 0;
   transcription::CollocationSolution solution;
-  // The primal-dual point, for a warm start of the same NLP.
-  Eigen::VectorXd x, lambda, z_lower, z_upper;
+  // The primal-dual point, for a warm start of the same NLP. lambda: the
+  // collocation's rows; lambda_interpolant:
+  // Settings::bound_control_interpolant's.
+  Eigen::VectorXd x, lambda, z_lower, z_upper, lambda_interpolant;
 
   bool is_solved() const { return IsSolved(status); }
 };

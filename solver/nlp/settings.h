@@ -4,6 +4,8 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "solver/transcription/collocation_scheme.h"
 
@@ -34,6 +36,15 @@ struct Settings {
   // of nested AD (one Ad2 evaluation per point). Much cheaper for large
   // models (tilt-wing: about 20x); relative error about 1e-7.
   bool differenced_hessian = false;
+  // Hermite-Simpson: keep the quadratic control interpolant inside the
+  // control bounds between the collocation points too (InterpolantRows: one
+  // linear row per interval and bounded control). false: the bounds hold at
+  // the points only, and the interpolant may overshoot them in between.
+  bool bound_control_interpolant = false;
+  // Likewise the states listed as (state, control) with state' = control in
+  // every phase (an actuator position and its rate): two bilinear rows per
+  // interval keep the state's cubic inside the state bounds.
+  std::vector<std::pair<int, int>> bound_integrator_states;
   double warm_mu_init =
       1e-4;  // [mu_init] for starts near a solution (InitialGuess)
   // [mu_init] for primal-dual warm starts (InitialGuess with multipliers).

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 
+#include "solver/nlp/interpolant_rows.h"
 #include "solver/nlp/ipopt_problem.h"
 
 namespace vertiplan::nlp {
@@ -64,9 +65,17 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
       settings.differenced_hessian
           ? transcription::Collocation::HessianMode::kDifferencedGradient
           : transcription::Collocation::HessianMode::kNestedAd);
+  InterpolantRows extra =
+      InterpolantRows::Build(problem, nlp, settings.bound_control_interpolant,
+                             settings.bound_integrator_states);
+  if (std::string msg = extra.Bind(nlp); !msg.empty()) {
+    result.status = Status::kInvalidInput;
+    result.message = msg;
+    return result;
+  }
   result.num_variables = nlp.num_variables();
-  result.num_constraints = nlp.num_constraints();
-  result.jacobian_nnz = nlp.jacobian_nnz();
+  result.num_constraints = nlp.num_constraints() + extra.size();
+  result.jacobian_nnz = nlp.jacobian_nnz() + 3 * extra.size();
   result.hessian_nnz = nlp.hessian_nnz();
 
   Eigen::VectorXd start;
@@ -138,7 +147,8 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
   Ipopt::SmartPtr<IpoptProblem> tnlp = new IpoptProblem(
       nlp, settings, start, warm ? guess.lambda : Eigen::VectorXd(),
       warm ? guess.z_lower : Eigen::VectorXd(),
-      warm ? guess.z_upper : Eigen::VectorXd(), result);
+      warm ? guess.z_upper : Eigen::VectorXd(), extra,
+      warm ? guess.lambda_interpolant : Eigen::VectorXd(), result);
   const auto t1 = Clock::now();
   result.timings.setup_seconds = Seconds(t0, t1);
   const Ipopt::ApplicationReturnStatus s =

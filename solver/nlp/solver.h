@@ -17,6 +17,9 @@ namespace vertiplan::nlp {
 // else `function` with `durations`.
 struct InitialGuess {
   Eigen::VectorXd x, lambda, z_lower, z_upper;
+  // Multipliers of the interpolant rows (Settings::bound_control_interpolant);
+  // zeros when the size differs.
+  Eigen::VectorXd lambda_interpolant;
   const transcription::CollocationSolution* solution = nullptr;
   std::vector<double> durations;
   transcription::Collocation::GuessFunction function;

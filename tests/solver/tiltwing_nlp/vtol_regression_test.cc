@@ -90,5 +90,29 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   EXPECT_GT(r.phases[0].stall_seconds, 1.0);
 }
 
+// The certified landing configuration (the vtol_landing API defaults): the
+// full problem from the INDI flights on 8 + 8 intervals, six warm-started
+// mesh-refinement passes, 8 kW rate penalties, load factors backed off, the
+// actuator rates and positions bounded on their whole interpolants.
+TEST(VtolRegression, LandingFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
+  VtolSolveOptions o;
+  o.divide_and_conquer = false;
+  o.intervals = {8, 8};
+  o.refine_passes = 6;
+  o.mesh_tolerance = 2e-3;
+  o.rate_penalty_w = 8000.0;
+  o.body_rate_penalty_w = 8000.0;
+  o.row_backoff.load_factor_g = 0.025;
+  o.refine_warm_start = true;
+  o.bound_actuator_interpolants = true;
+  const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
+  // Measured: 2.120 MJ in 24.49 + 13.30 s, 407 iterations over 7 passes.
+  ExpectConvergedNear(r, 2.120, {24.49, 13.30});
+  EXPECT_TRUE(r.mesh_converged) << r.message;
+  EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
+  EXPECT_EQ(r.status, VtolStatus::kSolved) << r.message;
+  EXPECT_GT(r.phases[0].stall_seconds, 1.0);
+}
+
 }  // namespace
 }  // namespace vertiplan::missions

@@ -8,7 +8,9 @@
 // (fraction of each Table 4 bound), NBO = load-factor back-off (g), CLIMBBO =
 // climb-gradient back-off (m/s), VOLBO = volume back-off (m), WARM = warm
 // start of the refinement passes with the previous multipliers, at this
-// initial barrier parameter.
+// initial barrier parameter, RATEINT = actuator rate and position bounds on
+// the whole interpolants.
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -54,6 +56,7 @@ int main(int argc, char** argv) {
   if (const char* s = std::getenv("ENVBO")) o.envelope_backoff = std::atof(s);
   if (const char* s = std::getenv("RATEBO"))
     o.row_backoff.rate_fraction = std::atof(s);
+  if (std::getenv("RATEINT")) o.bound_actuator_interpolants = true;
   if (const char* s = std::getenv("PHASEIT"))
     o.phase_max_iterations = std::atoi(s);
   const auto kind = straight ? missions::VtolGuessKind::kStraightLine
@@ -92,9 +95,10 @@ int main(int argc, char** argv) {
         p.peak_power_w / 1e3, p.max_wing_alpha_rad * 57.2958, p.stall_seconds);
   }
   for (const auto& mp : r.mesh_passes) {
-    std::printf("  mesh pass %d: %s it %d, max error %.3g, intervals", mp.pass,
-                nlp::ToString(mp.status).c_str(), mp.nlp_iterations,
-                mp.max_error);
+    std::printf(
+        "  mesh pass %d: %s it %d, obj %.17g, max error %.3g, intervals",
+        mp.pass, nlp::ToString(mp.status).c_str(), mp.nlp_iterations,
+        mp.objective, mp.max_error);
     for (int n : mp.intervals) std::printf(" %d", n);
     std::printf(", %.1f s\n", mp.solve_seconds);
   }
@@ -106,6 +110,27 @@ int main(int argc, char** argv) {
   }
   std::printf("total %.4f MJ (guess %.4f MJ)\n", r.energy_j / 1e6,
               r.guess_energy_j / 1e6);
+  {
+    // Bitwise fingerprint of the plan (FNV-1a over every double), for
+    // run-to-run determinism checks.
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](const double* d, Eigen::Index n) {
+      const auto* b = reinterpret_cast<const unsigned char*>(d);
+      for (Eigen::Index i = 0; i < n * 8; ++i) {
+        h ^= b[i];
+        h *= 1099511628211ull;
+      }
+    };
+    for (const auto& ph : r.trajectory.phases) {
+      mix(ph.t.data(), ph.t.size());
+      mix(ph.x.data(), ph.x.size());
+      mix(ph.u.data(), ph.u.size());
+      mix(ph.u_mid.data(), ph.u_mid.size());
+    }
+    std::printf("fingerprint %016llx, objective %.17g\n",
+                static_cast<unsigned long long>(h),
+                r.stages.empty() ? 0.0 : r.stages.back().objective);
+  }
   if (const char* path = std::getenv("DUMP")) {
     // Mesh points (Hermite-Simpson midpoint controls in u_mid): t, x, u.
     if (FILE* f = std::fopen(path, "w")) {
