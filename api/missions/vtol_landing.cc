@@ -50,8 +50,8 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   // backed off 0.025 g, the refinement passes warm-started with the previous
   // pass's multipliers, the actuator rates and positions bounded on their
   // whole interpolants (without them the elevator rate overshot Table 5
-  // between points; measured: certified, 407 iterations, 68 s CPU). The
-  // request's solver fields override.
+  // between points; measured with the AMF ordering: certified, 487 iterations,
+  // 65 s CPU). The request's solver fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8};

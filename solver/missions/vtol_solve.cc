@@ -77,6 +77,7 @@ nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
     }
   }
   so.settings.mu_strategy = o.mu_strategy;
+  so.settings.mumps_pivot_order = o.mumps_pivot_order;
   so.settings.cancel = o.cancel;
   so.settings.deadline = o.deadline;
   so.refine = false;
@@ -125,6 +126,10 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   }
   if (!(mesh_tolerance > 0)) return "mesh_tolerance: must be > 0";
   if (!(refine_warm_mu_init > 0)) return "refine_warm_mu_init: must be > 0";
+  if (mumps_pivot_order < 0 || mumps_pivot_order > 7 ||
+      mumps_pivot_order == 1) {
+    return "mumps_pivot_order: must be 0 or 2..7";
+  }
   if (!(rate_penalty_w >= 0)) return "rate_penalty_w: must be >= 0";
   if (!(body_rate_penalty_w >= 0)) {
     return "body_rate_penalty_w: must be >= 0";

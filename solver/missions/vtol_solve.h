@@ -66,6 +66,11 @@ struct VtolSolveOptions {
   // Ad1 Jacobian).
   bool differenced_hessian = true;
   std::string mu_strategy = "adaptive";  // Ipopt's, every stage
+  // MUMPS' ordering, every stage (nlp::Settings::mumps_pivot_order): AMF.
+  // Ipopt's automatic choice (7) made repeated runs of the refined missions
+  // differ from the second mesh pass on; with a fixed one they repeat bit
+  // for bit (docs/tiltwing.md).
+  int mumps_pivot_order = 2;
   int print_level = 0;
   std::function<bool()> cancel;
   std::optional<std::chrono::steady_clock::time_point> deadline;

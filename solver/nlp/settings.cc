@@ -20,6 +20,10 @@ std::string Settings::Validate() const {
   if (!(warm_start_mu_init > 0.0)) return "warm_start_mu_init: must be > 0";
   if (print_level < 0 || print_level > 12)
     return "print_level: must be in [0, 12]";
+  if (mumps_pivot_order < 0 || mumps_pivot_order > 7 ||
+      mumps_pivot_order == 1) {
+    return "mumps_pivot_order: must be 0 or 2..7";
+  }
   for (const auto& [state, control] : bound_integrator_states) {
     if (state < 0 || control < 0)
       return "bound_integrator_states: indices must be >= 0";

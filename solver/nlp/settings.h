@@ -49,6 +49,14 @@ struct Settings {
       1e-4;  // [mu_init] for starts near a solution (InitialGuess)
   // [mu_init] for primal-dual warm starts (InitialGuess with multipliers).
   double warm_start_mu_init = 1e-6;
+  // [mumps_pivot_order] MUMPS' fill-reducing ordering: 0 AMD, 2 AMF, 3 Scotch,
+  // 4 PORD, 5 METIS (absent from this build: AMF), 6 QAMD, 7 automatic
+  // (Ipopt's default). The automatic choice
+  // depends on the problem's size, and on larger KKT systems it was measured
+  // to make repeated runs differ from the first factorisation on (at rounding
+  // level, then in the iteration path): a fixed ordering makes runs
+  // repeatable bit for bit.
+  int mumps_pivot_order = 7;
   int print_level = 0;  // [print_level] 0 is silent; the banner is always off
   // Polled at every Ipopt iteration; returning true stops the solve
   // (kCancelled).

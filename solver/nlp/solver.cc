@@ -124,6 +124,7 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
   o.SetIntegerValue("max_iter", settings.max_iterations);
   o.SetNumericValue("max_cpu_time", settings.max_cpu_seconds);
   o.SetStringValue("linear_solver", settings.linear_solver);
+  o.SetIntegerValue("mumps_pivot_order", settings.mumps_pivot_order);
   o.SetStringValue("mu_strategy", settings.mu_strategy);
   o.SetStringValue("hessian_approximation",
                    settings.exact_hessian ? "exact" : "limited-memory");

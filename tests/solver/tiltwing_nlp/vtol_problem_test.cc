@@ -11,6 +11,7 @@
 #include "solver/missions/vtol_landing.h"
 #include "solver/missions/vtol_mission.h"
 #include "solver/missions/vtol_takeoff.h"
+#include "solver/nlp/settings.h"
 
 namespace vertiplan::missions {
 namespace {
@@ -218,6 +219,17 @@ TEST(VtolMissions, EnvelopeBackOffTightensTheNlpBoundsOnly) {
   o.row_backoff.volume_m = 1.0;
   o.envelope_backoff = 0.2;
   EXPECT_NE(o.Validate(2).find("envelope_backoff"), std::string::npos);
+  o.envelope_backoff = 0.01;
+  EXPECT_EQ(o.mumps_pivot_order, 2);  // AMF: repeatable runs
+  o.mumps_pivot_order = 1;            // a user-given ordering: none here
+  EXPECT_NE(o.Validate(2).find("mumps_pivot_order"), std::string::npos);
+  nlp::Settings st;
+  EXPECT_EQ(st.Validate(), "");
+  st.mumps_pivot_order = 8;
+  EXPECT_NE(st.Validate().find("mumps_pivot_order"), std::string::npos);
+  st.mumps_pivot_order = 2;
+  st.bound_integrator_states = {{-1, 0}};
+  EXPECT_NE(st.Validate().find("bound_integrator_states"), std::string::npos);
 }
 
 TEST(VtolMissions, RateBackOffTightensTheNlpControlBoundsOnly) {

@@ -72,11 +72,14 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.row_backoff = VtolRowBackoff{0.025, 0.05, 2.0};
   o.refine_warm_start = true;
   const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
-  // Measured: 6.755 MJ in 6.56 + 14.15 + 43.76 + 5.00 s, 193 iterations
-  // (152 + 17 + 12 + 12).
-  ExpectConvergedNear(r, 6.755, {6.56, 14.15, 43.76, 5.0});
-  // The warm-started passes after the first: 41 iterations measured, 62
-  // cold on the same meshes.
+  // Measured with the AMF ordering: 6.739 MJ in 6.26 + 20.35 + 37.69 + 5.00
+  // s, 184 iterations (149 + 18 + 12 + 5). Before it (MUMPS' automatic
+  // ordering, not repeatable): 6.755 MJ in 6.56 + 14.15 + 43.76 + 5.00 s;
+  // where the first climb ends is not determined by energy
+  // (docs/tiltwing.md), so the split follows the iteration path.
+  ExpectConvergedNear(r, 6.739, {6.26, 20.35, 37.69, 5.0});
+  // The warm-started passes after the first: 35 iterations measured, 62
+  // cold on the same meshes (before the fixed ordering).
   ASSERT_GE(r.mesh_passes.size(), 2u);
   int later = 0;
   for (size_t i = 1; i < r.mesh_passes.size(); ++i)
@@ -106,8 +109,10 @@ TEST(VtolRegression, LandingFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.refine_warm_start = true;
   o.bound_actuator_interpolants = true;
   const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
-  // Measured: 2.120 MJ in 24.49 + 13.30 s, 407 iterations over 7 passes.
-  ExpectConvergedNear(r, 2.120, {24.49, 13.30});
+  // Measured with the AMF ordering: 2.135 MJ in 24.45 + 13.29 s, 487
+  // iterations over 6 passes (2.120 MJ in 24.49 + 13.30 s, 407 iterations,
+  // in one run with the automatic ordering).
+  ExpectConvergedNear(r, 2.135, {24.45, 13.29});
   EXPECT_TRUE(r.mesh_converged) << r.message;
   EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
   EXPECT_EQ(r.status, VtolStatus::kSolved) << r.message;

@@ -8,8 +8,8 @@
 // (fraction of each Table 4 bound), NBO = load-factor back-off (g), CLIMBBO =
 // climb-gradient back-off (m/s), VOLBO = volume back-off (m), WARM = warm
 // start of the refinement passes with the previous multipliers, at this
-// initial barrier parameter, RATEINT = actuator rate and position bounds on
-// the whole interpolants.
+// initial barrier parameter, ORDER = MUMPS ordering (default 2, AMF), RATEINT =
+// actuator rate and position bounds on the whole interpolants.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   if (std::getenv("AD2")) o.differenced_hessian = false;
   if (const char* s = std::getenv("RATEW")) o.rate_penalty_w = std::atof(s);
   if (const char* s = std::getenv("MU")) o.mu_strategy = s;
+  if (const char* s = std::getenv("ORDER")) o.mumps_pivot_order = std::atoi(s);
   if (const char* s = std::getenv("REFINE")) o.refine_passes = std::atoi(s);
   if (const char* s = std::getenv("MESHTOL")) o.mesh_tolerance = std::atof(s);
   if (const char* s = std::getenv("WARM")) {  // WARM=mu_init of the passes
