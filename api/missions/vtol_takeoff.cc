@@ -55,7 +55,9 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   // the full problem straight from the flights on 8/8/12/10 intervals, three
   // mesh-refinement passes at 2e-3, 8 kW rate penalties, rows backed off
   // (0.025 g, 0.05 m/s of climb, 2 m of volume), the refinement passes
-  // warm-started with the previous pass's multipliers. The request's solver
+  // warm-started with the previous pass's multipliers, the actuator rates and
+  // positions bounded on their whole interpolants (measured with the AMF
+  // ordering: certified, 158 iterations, 15 s CPU). The request's solver
   // fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
@@ -66,6 +68,7 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   options->body_rate_penalty_w = 8000.0;
   options->row_backoff = missions::VtolRowBackoff{0.025, 0.05, 2.0};
   options->refine_warm_start = true;
+  options->bound_actuator_interpolants = true;
   VtolSolverFromJson(solver, 4, options, e);
   if (e->size() == before)
     VtolSpecError(s.Validate(), "waypoint_n", "waypoint_m", e);

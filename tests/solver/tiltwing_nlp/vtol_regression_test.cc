@@ -60,7 +60,8 @@ TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
 // The certified take-off configuration of docs/tiltwing.md (the
 // vtol_takeoff API defaults): the full problem from the INDI flights, three
 // mesh-refinement passes (warm-started with the previous multipliers), 8 kW
-// rate penalties, rows backed off.
+// rate penalties, rows backed off, the actuators bounded on their whole
+// interpolants.
 TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   VtolSolveOptions o;
   o.divide_and_conquer = false;
@@ -71,14 +72,15 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.body_rate_penalty_w = 8000.0;
   o.row_backoff = VtolRowBackoff{0.025, 0.05, 2.0};
   o.refine_warm_start = true;
+  o.bound_actuator_interpolants = true;
   const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
   // Measured with the AMF ordering: 6.739 MJ in 6.26 + 20.35 + 37.69 + 5.00
-  // s, 184 iterations (149 + 18 + 12 + 5). Before it (MUMPS' automatic
-  // ordering, not repeatable): 6.755 MJ in 6.56 + 14.15 + 43.76 + 5.00 s;
-  // where the first climb ends is not determined by energy
-  // (docs/tiltwing.md), so the split follows the iteration path.
+  // s, 158 iterations (121 + 18 + 13 + 6; 184 without the interpolant rows).
+  // Before it (MUMPS' automatic ordering, not repeatable): 6.755 MJ in 6.56
+  // + 14.15 + 43.76 + 5.00 s; where the first climb ends is not determined by
+  // energy (docs/tiltwing.md), so the split follows the iteration path.
   ExpectConvergedNear(r, 6.739, {6.26, 20.35, 37.69, 5.0});
-  // The warm-started passes after the first: 35 iterations measured, 62
+  // The warm-started passes after the first: 37 iterations measured, 62
   // cold on the same meshes (before the fixed ordering).
   ASSERT_GE(r.mesh_passes.size(), 2u);
   int later = 0;
