@@ -69,7 +69,15 @@ nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
   so.settings.print_level = o.print_level;
   so.settings.exact_hessian = exact;
   so.settings.differenced_hessian = o.differenced_hessian;
+  so.settings.bound_control_interpolant = o.bound_actuator_interpolants;
+  if (o.bound_actuator_interpolants) {
+    for (int i = 0; i < models::kNumActuators; ++i) {
+      so.settings.bound_integrator_states.emplace_back(models::kActuator0 + i,
+                                                       i);
+    }
+  }
   so.settings.mu_strategy = o.mu_strategy;
+  so.settings.mumps_pivot_order = o.mumps_pivot_order;
   so.settings.cancel = o.cancel;
   so.settings.deadline = o.deadline;
   so.refine = false;
@@ -118,6 +126,10 @@ std::string VtolSolveOptions::Validate(int num_phases) const {
   }
   if (!(mesh_tolerance > 0)) return "mesh_tolerance: must be > 0";
   if (!(refine_warm_mu_init > 0)) return "refine_warm_mu_init: must be > 0";
+  if (mumps_pivot_order < 0 || mumps_pivot_order > 7 ||
+      mumps_pivot_order == 1) {
+    return "mumps_pivot_order: must be 0 or 2..7";
+  }
   if (!(rate_penalty_w >= 0)) return "rate_penalty_w: must be >= 0";
   if (!(body_rate_penalty_w >= 0)) {
     return "body_rate_penalty_w: must be >= 0";

@@ -60,7 +60,8 @@ TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
 // The certified take-off configuration of docs/tiltwing.md (the
 // vtol_takeoff API defaults): the full problem from the INDI flights, three
 // mesh-refinement passes (warm-started with the previous multipliers), 8 kW
-// rate penalties, rows backed off.
+// rate penalties, rows backed off, the actuators bounded on their whole
+// interpolants.
 TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   VtolSolveOptions o;
   o.divide_and_conquer = false;
@@ -71,12 +72,16 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.body_rate_penalty_w = 8000.0;
   o.row_backoff = VtolRowBackoff{0.025, 0.05, 2.0};
   o.refine_warm_start = true;
+  o.bound_actuator_interpolants = true;
   const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
-  // Measured: 6.755 MJ in 6.56 + 14.15 + 43.76 + 5.00 s, 193 iterations
-  // (152 + 17 + 12 + 12).
-  ExpectConvergedNear(r, 6.755, {6.56, 14.15, 43.76, 5.0});
-  // The warm-started passes after the first: 41 iterations measured, 62
-  // cold on the same meshes.
+  // Measured with the AMF ordering: 6.739 MJ in 6.26 + 20.35 + 37.69 + 5.00
+  // s, 158 iterations (121 + 18 + 13 + 6; 184 without the interpolant rows).
+  // Before it (MUMPS' automatic ordering, not repeatable): 6.755 MJ in 6.56
+  // + 14.15 + 43.76 + 5.00 s; where the first climb ends is not determined by
+  // energy (docs/tiltwing.md), so the split follows the iteration path.
+  ExpectConvergedNear(r, 6.739, {6.26, 20.35, 37.69, 5.0});
+  // The warm-started passes after the first: 37 iterations measured, 62
+  // cold on the same meshes (before the fixed ordering).
   ASSERT_GE(r.mesh_passes.size(), 2u);
   int later = 0;
   for (size_t i = 1; i < r.mesh_passes.size(); ++i)
@@ -87,6 +92,32 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
   EXPECT_EQ(r.status, VtolStatus::kSolved) << r.message;
   // Beyond stall in the transition, as in the paper (section 4.4).
+  EXPECT_GT(r.phases[0].stall_seconds, 1.0);
+}
+
+// The certified landing configuration (the vtol_landing API defaults): the
+// full problem from the INDI flights on 8 + 8 intervals, six warm-started
+// mesh-refinement passes, 8 kW rate penalties, load factors backed off, the
+// actuator rates and positions bounded on their whole interpolants.
+TEST(VtolRegression, LandingFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
+  VtolSolveOptions o;
+  o.divide_and_conquer = false;
+  o.intervals = {8, 8};
+  o.refine_passes = 6;
+  o.mesh_tolerance = 2e-3;
+  o.rate_penalty_w = 8000.0;
+  o.body_rate_penalty_w = 8000.0;
+  o.row_backoff.load_factor_g = 0.025;
+  o.refine_warm_start = true;
+  o.bound_actuator_interpolants = true;
+  const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
+  // Measured with the AMF ordering: 2.135 MJ in 24.45 + 13.29 s, 487
+  // iterations over 6 passes (2.120 MJ in 24.49 + 13.30 s, 407 iterations,
+  // in one run with the automatic ordering).
+  ExpectConvergedNear(r, 2.135, {24.45, 13.29});
+  EXPECT_TRUE(r.mesh_converged) << r.message;
+  EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
+  EXPECT_EQ(r.status, VtolStatus::kSolved) << r.message;
   EXPECT_GT(r.phases[0].stall_seconds, 1.0);
 }
 
