@@ -491,6 +491,7 @@ Status Solver::Impl::Run() {
     return true;
   };
   double best_merit = std::numeric_limits<double>::infinity();
+  bool best_is_current = false;
   int it = 0;
   for (;; ++it) {
     evaluate();
@@ -525,13 +526,11 @@ Status Solver::Impl::Run() {
     }
     // Merit: the worst of the three relative optimality measures.
     const double merit = std::max({pres, dres, std::min(gap_abs, gap_rel)});
+    // The best iterate is kept without copies: the step below writes the
+    // next iterate into the old best's buffers when this one is the best.
     if (merit < best_merit) {
       best_merit = merit;
-      x_best = x;
-      z_best = z;
-      s_best = s;
-      tau_best = tau;
-      kappa_best = kappa;
+      best_is_current = true;
     }
     const Status term = check(1.0);
     if (term != Status::kUnsolved) {
@@ -658,9 +657,21 @@ Status Solver::Impl::Run() {
       abnormal = true;
       break;
     }
-    x += alpha * dx;
-    z += alpha * dz;
-    s += alpha * ds;
+    if (best_is_current) {
+      x_best.swap(x);
+      z_best.swap(z);
+      s_best.swap(s);
+      tau_best = tau;
+      kappa_best = kappa;
+      best_is_current = false;
+      x = x_best + alpha * dx;
+      z = z_best + alpha * dz;
+      s = s_best + alpha * ds;
+    } else {
+      x += alpha * dx;
+      z += alpha * dz;
+      s += alpha * ds;
+    }
     tau += alpha * dtau;
     kappa += alpha * dkappa;
     last_step = alpha;
