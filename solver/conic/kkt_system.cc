@@ -179,6 +179,8 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   // among the entries so far or added.
   cs_pair_start_.assign(ncs + 1, 0);
   cs_pair_slots_.clear();
+  cs_pair_a_.clear();
+  cs_pair_b_.clear();
   if (ncs > 0) {
     // The pairs are (x, x) entries: look them up per column among the
     // entries of the x block (P's and the diagonal), a few per column.
@@ -204,6 +206,8 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
             xcol[j].emplace_back(i, slot);
           }
           cs_pair_slots_.push_back(slot);
+          cs_pair_a_.push_back(a);
+          cs_pair_b_.push_back(b);
         }
       }
     }
@@ -370,6 +374,7 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
     }
   }
   bnd_g_.assign(nb_, 0.0);
+  cs_pair_gg_.assign(cs_pair_slots_.size(), 0.0);
   bnd_h_.assign(nb_, 1.0);
   bnd_inv_.assign(nb_, 1.0);
   signs_.assign(dim_, 1);
@@ -466,6 +471,10 @@ void KktSystem::FillData(const SparseMatrix& P, const SparseMatrix& Ahat) {
     bnd_g_[b] = bnd_k_[b] >= 0 ? Ahat.valuePtr()[bnd_k_[b]] : 0.0;
   }
   for (int r = 0; r < p_; ++r) values_[diag_[kidx_[r]]] = -eps;
+  // Per condensed pair (a, b): g_a g_b, the same product Factor() formed.
+  for (size_t t = 0; t < cs_pair_a_.size(); ++t) {
+    cs_pair_gg_[t] = bnd_g_[cs_pair_a_[t]] * bnd_g_[cs_pair_b_[t]];
+  }
 }
 
 bool KktSystem::FillCones(const ConeSet& cones) {
@@ -538,21 +547,16 @@ bool KktSystem::Factor() {
     // Condensed SOCs: G' H^-1 G with H^-1 = eta^-2 (2 Jw (Jw)' - J), whose
     // u-block eta^-2 (I + 2 w_u w_u') is a sum of positive terms (the t-row
     // is empty, so the cancelling t entries never enter).
+    // The pairs (a, b), a <= b, with a column, listed at setup.
     const int ncs = condensed_cones();
+    const double* w = cs_w_.data();
     for (int cc = 0; cc < ncs; ++cc) {
       const double ie2 = cs_ie2_[cc];
-      const int first = cs_first_[cc], last = cs_first_[cc + 1];
-      const double* w = cs_w_.data() + first - nbounds_;
-      int t = cs_pair_start_[cc];
-      for (int a = first; a < last; ++a) {
-        if (bnd_slot_[a] < 0) continue;
-        const double wa = w[a - first];
-        for (int b = a; b < last; ++b) {
-          if (bnd_slot_[b] < 0) continue;
-          const double wb = w[b - first];
-          const double hinv = ie2 * ((a == b ? 1.0 : 0.0) + 2.0 * wa * wb);
-          fvalues_[cs_pair_slots_[t++]] += bnd_g_[a] * bnd_g_[b] * hinv;
-        }
+      for (int t = cs_pair_start_[cc]; t < cs_pair_start_[cc + 1]; ++t) {
+        const int a = cs_pair_a_[t], b = cs_pair_b_[t];
+        const double hinv = ie2 * ((a == b ? 1.0 : 0.0) +
+                                   2.0 * w[a - nbounds_] * w[b - nbounds_]);
+        fvalues_[cs_pair_slots_[t]] += cs_pair_gg_[t] * hinv;
       }
     }
     fv = fvalues_.data();

@@ -187,6 +187,9 @@ class KktSystem {
   // (indexed from nbounds_) and eta^2, eta^-2 of the last FillCones().
   std::vector<int> soc_condensed_;  // per SOC: condensed index or -1
   std::vector<int> cs_first_, cs_pair_start_, cs_pair_slots_;
+  // Per pair: its eliminated rows a <= b and g_a g_b (FillData).
+  std::vector<int> cs_pair_a_, cs_pair_b_;
+  std::vector<double> cs_pair_gg_;
   int condensed_cones() const { return static_cast<int>(cs_first_.size()) - 1; }
   std::vector<double> cs_w_, cs_e2_, cs_ie2_;  // w, eta^2, eta^-2
   // Permuted row i of x: eliminated rows eidx_[eptr_[i] .. eptr_[i+1]) have
