@@ -398,6 +398,15 @@ std::string KktSystem::Setup(const SparseMatrix& P, const SparseMatrix& Ahat,
   for (int i = 0; i < p_ + m_; ++i) {
     if (kidx_[i] >= 0) zpos_[i] = newpos_[kidx_[i]];
   }
+  zkept_src_.clear();
+  zkept_dst_.clear();
+  for (int i = 0; i < p_ + m_; ++i) {
+    if (zpos_[i] >= 0) {
+      zkept_src_.push_back(i);
+      zkept_dst_.push_back(zpos_[i]);
+    }
+  }
+
   // Row-wise view of the strict upper triangle for the residual.
   tptr_.assign(dim_ + 1, 0);
   for (int j = 0; j < dim_; ++j) {
@@ -471,6 +480,7 @@ void KktSystem::FillData(const SparseMatrix& P, const SparseMatrix& Ahat) {
     bnd_g_[b] = bnd_k_[b] >= 0 ? Ahat.valuePtr()[bnd_k_[b]] : 0.0;
   }
   for (int r = 0; r < p_; ++r) values_[diag_[kidx_[r]]] = -eps;
+  fvalues_stale_ = true;
   // Per condensed pair (a, b): g_a g_b, the same product Factor() formed.
   for (size_t t = 0; t < cs_pair_a_.size(); ++t) {
     cs_pair_gg_[t] = bnd_g_[cs_pair_a_[t]] * bnd_g_[cs_pair_b_[t]];
@@ -481,7 +491,7 @@ bool KktSystem::FillCones(const ConeSet& cones) {
   const double eps = options_.static_reg;
   for (int i = 0; i < cones.nonnegative(); ++i) {
     const int ki = kidx_[p_ + i];
-    if (ki >= 0) values_[diag_[ki]] = -(cones.OrthantH(i) + eps);
+    if (ki >= 0) Put(diag_[ki], -(cones.OrthantH(i) + eps));
   }
   for (int b = 0; b < nbounds_; ++b) bnd_h_[b] = cones.OrthantH(bnd_row_[b]);
   bool ok = true;
@@ -502,11 +512,11 @@ bool KktSystem::FillCones(const ConeSet& cones) {
       int t = soc_block_start_[c];
       for (int col = 1; col < k; ++col) {
         for (int r = 0; r < col; ++r) {
-          values_[block_slots_[t++]] = -cones.SocH(c, r, col);
+          Put(block_slots_[t++], -cones.SocH(c, r, col));
         }
       }
       for (int r = 0; r < k; ++r) {
-        values_[diag_[off + r]] = -(cones.SocH(c, r, r) + eps);
+        Put(diag_[off + r], -(cones.SocH(c, r, r) + eps));
       }
     } else {
       double d, u0, u1, v1;
@@ -518,17 +528,17 @@ bool KktSystem::FillCones(const ConeSet& cones) {
       const double eta = cones.SocEta(c);
       const double e2 = eta * eta;
       const double* w = cones.SocW(c);
-      values_[diag_[off]] = -(e2 * d + eps);
-      for (int r = 1; r < k; ++r) values_[diag_[off + r]] = -(e2 + eps);
+      Put(diag_[off], -(e2 * d + eps));
+      for (int r = 1; r < k; ++r) Put(diag_[off + r], -(e2 + eps));
       const int vs = exp_vslot_start_[e];
       for (int r = 1; r < k; ++r) {
-        values_[exp_slots_[vs + r - 1]] = -e2 * v1 * w[r];
+        Put(exp_slots_[vs + r - 1], -e2 * v1 * w[r]);
       }
       const int us = exp_uslot_start_[e];
-      values_[exp_slots_[us]] = -e2 * u0;
-      for (int r = 1; r < k; ++r) values_[exp_slots_[us + r]] = -e2 * u1 * w[r];
-      values_[exp_vdiag_[e]] = -(e2 + eps);
-      values_[exp_udiag_[e]] = e2 + eps;
+      Put(exp_slots_[us], -e2 * u0);
+      for (int r = 1; r < k; ++r) Put(exp_slots_[us + r], -e2 * u1 * w[r]);
+      Put(exp_vdiag_[e], -(e2 + eps));
+      Put(exp_udiag_[e], e2 + eps);
     }
   }
   return ok;
@@ -539,7 +549,17 @@ bool KktSystem::Factor() {
   if (nb_ > 0) {
     // The Schur complement of the regularised bound rows.
     const double eps = options_.static_reg;
-    std::copy(values_.begin(), values_.end(), fvalues_.begin());
+    // FillCones() writes its slots to both arrays: only a data refill needs
+    // the whole copy, otherwise the Schur targets are reset from values_.
+    if (fvalues_stale_) {
+      std::copy(values_.begin(), values_.end(), fvalues_.begin());
+      fvalues_stale_ = false;
+    } else {
+      for (int b = 0; b < nbounds_; ++b) {
+        fvalues_[bnd_slot_[b]] = values_[bnd_slot_[b]];
+      }
+      for (int slot : cs_pair_slots_) fvalues_[slot] = values_[slot];
+    }
     for (int b = 0; b < nbounds_; ++b) {
       bnd_inv_[b] = 1.0 / (bnd_h_[b] + eps);
       fvalues_[bnd_slot_[b]] += bnd_g_[b] * bnd_g_[b] * bnd_inv_[b];
@@ -590,9 +610,10 @@ long KktSystem::factor_nnz() const {
 }
 
 void KktSystem::MulUnshifted(const double* x, double* y) const {
-  for (int j = 0; j < dim_; ++j) y[j] = -shift_[j] * x[j];
+  // Column j adds to rows above j only, so y[j] can start here.
   for (int j = 0; j < dim_; ++j) {
     const double xj = x[j];
+    y[j] = -shift_[j] * xj;
     const int last = colptr_[j + 1] - 1;  // the diagonal (rows sorted)
     double acc = values_[last] * xj;
     for (int k = colptr_[j]; k < last; ++k) {
@@ -666,11 +687,9 @@ void KktSystem::RowResidual2(const double* b1, const double* x1,
 void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
   // Permutes into b and into x (where the solve starts) in one pass, with
   // the inf-norm of the factored rows.
-  const int nc = p_ + m_;
   double* b = r->b.data();
   double* x = r->x.data();
   const int* np = newpos_.data();
-  const int* zp = zpos_.data();
   double m0 = 0.0, m1 = 0.0;
   for (int i = 0; i < n_; ++i) {
     const double v = rx[i];
@@ -678,14 +697,15 @@ void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
     x[np[i]] = v;
     m0 = std::max(m0, std::abs(v));
   }
-  for (int i = 0; i < nc; ++i) {
-    const int q = zp[i];
-    if (q >= 0) {
-      const double v = rz[i];
-      b[q] = v;
-      x[q] = v;
-      m1 = std::max(m1, std::abs(v));
-    }
+  // The kept constraint rows as a list: no branch per eliminated row.
+  const int* zs = zkept_src_.data();
+  const int* zd = zkept_dst_.data();
+  const int nz = static_cast<int>(zkept_src_.size());
+  for (int t = 0; t < nz; ++t) {
+    const double v = rz[zs[t]];
+    b[zd[t]] = v;
+    x[zd[t]] = v;
+    m1 = std::max(m1, std::abs(v));
   }
   for (int i = nkept_; i < dim_; ++i) b[np[i]] = x[np[i]] = 0.0;
   r->rhs_norm = std::max(m0, m1);
@@ -693,15 +713,13 @@ void KktSystem::Load(const double* rx, const double* rz, Rhs* r) {
 }
 
 void KktSystem::Store(const Rhs& r, double* x, double* z) const {
-  const int nc = p_ + m_;
   const int* np = newpos_.data();
-  const int* zp = zpos_.data();
   const double* v = r.x.data();
   for (int i = 0; i < n_; ++i) x[i] = v[np[i]];
-  for (int i = 0; i < nc; ++i) {
-    const int q = zp[i];
-    if (q >= 0) z[i] = v[q];
-  }
+  const int* zs = zkept_src_.data();
+  const int* zd = zkept_dst_.data();
+  const int nz = static_cast<int>(zkept_src_.size());
+  for (int t = 0; t < nz; ++t) z[zs[t]] = v[zd[t]];
   for (int k = 0; k < nb_; ++k) z[p_ + bnd_row_[k]] = r.zb[k];
 }
 
@@ -776,6 +794,56 @@ double KktSystem::EliminatedRowsResidual(const double* bb, const double* x,
   return nb_ > 0 ? SubtractNorm(bb, rb, nb_) : 0.0;
 }
 
+double KktSystem::RecoverBoundsResidual(const double* v, const double* bb,
+                                        double* zb, double* rb) const {
+  double m = 0.0;
+  for (int k = 0; k < nbounds_; ++k) {
+    const double gx = bnd_g_[k] * v[bnd_px_[k]];
+    const double zk = (gx - bb[k]) * bnd_inv_[k];
+    zb[k] = zk;
+    const double d = bb[k] - (gx - bnd_h_[k] * zk);
+    rb[k] = d;
+    m = std::max(m, std::abs(d));
+  }
+  const int ncs = condensed_cones();
+  for (int cc = 0; cc < ncs; ++cc) {
+    const int first = cs_first_[cc], last = cs_first_[cc + 1];
+    const int k = last - first;
+    const double* w = cs_w_.data() + first - nbounds_;
+    double* z = zb + first;
+    for (int a = first; a < last; ++a) {
+      z[a - first] =
+          (bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0) - bb[a];
+    }
+    double jwq = w[0] * z[0];
+    for (int i = 1; i < k; ++i) jwq -= w[i] * z[i];
+    const double ie2 = cs_ie2_[cc];
+    z[0] = ie2 * (2.0 * w[0] * jwq - z[0]);
+    for (int i = 1; i < k; ++i) z[i] = ie2 * (z[i] - 2.0 * w[i] * jwq);
+    double wz = 0.0;
+    for (int i = 0; i < k; ++i) wz += w[i] * z[i];
+    const double e2 = cs_e2_[cc];
+    for (int a = first; a < last; ++a) {
+      const int i = a - first;
+      const double hz = e2 * (2.0 * w[i] * wz - (i == 0 ? z[i] : -z[i]));
+      const double gx = bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0;
+      const double d = bb[a] - (gx - hz);
+      rb[a] = d;
+      m = std::max(m, std::abs(d));
+    }
+  }
+  return m;
+}
+
+double KktSystem::ReducedResidual(const Rhs& q, const double* zb, double* r,
+                                  double elim_err) const {
+  for (int k = 0; k < nb_; ++k) {
+    if (bnd_px_[k] >= 0) r[bnd_px_[k]] += bnd_g_[k] * zb[k];
+  }
+  const double e = SubtractNorm(q.b.data(), r, dim_);
+  return std::max(e, elim_err);
+}
+
 double KktSystem::Residual(const Rhs& q, const double* x, const double* zb,
                            double* r, double* rb) const {
   // r already holds the reduced matrix times x; add the eliminated rows'
@@ -833,14 +901,23 @@ void KktSystem::SolveRefine(int count, const double* rel_floor) {
                      EliminatedRowsResidual(b.bb.data(), xb, zb, b.rb.data()));
     }
   };
+  double elim_err[2] = {0.0, 0.0};
   if (fused) {
     ldl_.Solve2(rhs_[0].x.data(), rhs_[1].x.data());
     for (int c = 0; c < count; ++c) {
-      RecoverBounds(rhs_[c].x.data(), rhs_[c].bb.data(), rhs_[c].zb.data());
+      Rhs& r = rhs_[c];
+      elim_err[c] = RecoverBoundsResidual(r.x.data(), r.bb.data(), r.zb.data(),
+                                          r.rb.data());
     }
-    pair_residual(rhs_[0], rhs_[0].x.data(), rhs_[0].zb.data(), rhs_[1],
-                  rhs_[1].x.data(), rhs_[1].zb.data(), &rhs_[0].err,
-                  &rhs_[1].err);
+    RowResidual2(rhs_[0].b.data(), rhs_[0].x.data(), rhs_[0].zb.data(),
+                 rhs_[0].r.data(), &rhs_[0].err, rhs_[1].b.data(),
+                 rhs_[1].x.data(), rhs_[1].zb.data(), rhs_[1].r.data(),
+                 &rhs_[1].err);
+    if (nb_ > 0) {
+      for (int c = 0; c < count; ++c) {
+        rhs_[c].err = std::max(rhs_[c].err, elim_err[c]);
+      }
+    }
   } else {
     for (int c = 0; c < count; ++c) {
       Rhs& r = rhs_[c];
@@ -848,7 +925,8 @@ void KktSystem::SolveRefine(int count, const double* rel_floor) {
       if (rowwise) {
         r.err = RowResidual(r.b.data(), r.x.data(), r.r.data());
       } else {
-        RecoverBounds(r.x.data(), r.bb.data(), r.zb.data());
+        elim_err[c] = RecoverBoundsResidual(r.x.data(), r.bb.data(),
+                                            r.zb.data(), r.rb.data());
         MulUnshifted(r.x.data(), r.r.data());
       }
     }
@@ -856,7 +934,7 @@ void KktSystem::SolveRefine(int count, const double* rel_floor) {
   for (int c = 0; c < count; ++c) {
     Rhs& r = rhs_[c];
     if (!rowwise && !fused) {
-      r.err = Residual(r, r.x.data(), r.zb.data(), r.r.data(), r.rb.data());
+      r.err = ReducedResidual(r, r.zb.data(), r.r.data(), elim_err[c]);
     }
     r.active = r.err > r.tol && options_.refinement_steps > 0;
   }

@@ -148,6 +148,13 @@ class KktSystem {
   // bb, into rb; returns its inf-norm.
   double EliminatedRowsResidual(const double* bb, const double* x,
                                 const double* zb, double* rb) const;
+  // RecoverBounds(v, bb, zb) and then EliminatedRowsResidual(bb, v, zb, rb)
+  // in one pass (the same operations, so the same bits).
+  double RecoverBoundsResidual(const double* v, const double* bb, double* zb,
+                               double* rb) const;
+  // Residual() with the eliminated rows' part already in rb and elim_err.
+  double ReducedResidual(const Rhs& q, const double* zb, double* r,
+                         double elim_err) const;
 
   Options options_;
   int n_ = 0, p_ = 0, m_ = 0, dim_ = 0;
@@ -174,6 +181,7 @@ class KktSystem {
   std::vector<int> kidx_;
   // Constraint row -> permuted index, or -1 (eliminated bound row).
   std::vector<int> zpos_;
+  std::vector<int> zkept_src_, zkept_dst_;  // kept rows: constraint, position
   // Eliminated bound rows: orthant row, Ahat value index, permuted position
   // of x_j, slot of the (j, j) entry; value g, H (unregularised) and
   // 1 / (H + eps) as of the last FillData / FillCones / Factor.
@@ -197,6 +205,12 @@ class KktSystem {
   std::vector<int> eptr_, eidx_;
   std::vector<double> bnd_g_, bnd_h_, bnd_inv_;
   std::vector<double> fvalues_;  // values_ plus the bound contributions
+  bool fvalues_stale_ = true;    // a data refill since the last Factor()
+  // A cone entry, written to the factored copy too when there is one.
+  void Put(int slot, double v) {
+    values_[slot] = v;
+    if (!fvalues_.empty()) fvalues_[slot] = v;
+  }
 
   SparseLdl ldl_;
   std::unique_ptr<Eigen::SimplicialLDLT<SparseMatrix, Eigen::Upper,

@@ -629,8 +629,11 @@ Status Solver::Impl::Run() {
       std::tie(dtau, dkappa) = Direction(d_x, d_z, (1.0 - sigma) * rtau, d_s,
                                          dkappa_r, denom, &dx, &dz, &ds);
       note_residual(info.kkt_residual, kkt.last_rhs_norm());
-      const bool finite = dx.allFinite() && dz.allFinite() && ds.allFinite() &&
-                          std::isfinite(dtau) && std::isfinite(dkappa);
+      // 0 * v is 0 for finite v and NaN otherwise; the sums vectorise.
+      const double probe = (dx.array() * 0.0).sum() + (dz.array() * 0.0).sum() +
+                           (ds.array() * 0.0).sum();
+      const bool finite =
+          probe == 0.0 && std::isfinite(dtau) && std::isfinite(dkappa);
       // An inaccurate solve (ill-conditioned KKT matrix): retry with a larger
       // static regularisation before giving up.
       if (!finite || kkt_worst > 1e-3) {
