@@ -48,10 +48,11 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   // the full problem straight from the flights on 8 + 8 intervals, six
   // mesh-refinement passes at 2e-3, rate penalties of 8 kW, load factors
   // backed off 0.025 g, the refinement passes warm-started with the previous
-  // pass's multipliers, the actuator rates and positions bounded on their
-  // whole interpolants (without them the elevator rate overshot Table 5
-  // between points; measured with the AMF ordering: certified, 487 iterations,
-  // 65 s CPU). The request's solver fields override.
+  // pass's multipliers and stopped on the scaled KKT error, the actuator rates
+  // and positions bounded on their whole interpolants (without them the
+  // elevator rate overshot Table 5 between points; measured with the AMF
+  // ordering: certified, 400 iterations, 53-57 s CPU). The request's solver
+  // fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8};
@@ -61,6 +62,7 @@ bool VtolLandingFromRequest(const json& mission, const json& solver,
   options->body_rate_penalty_w = 8000.0;
   options->row_backoff.load_factor_g = 0.025;
   options->refine_warm_start = true;
+  options->refine_warm_scaled_termination = true;
   options->bound_actuator_interpolants = true;
   VtolSolverFromJson(solver, 2, options, e);
   if (e->size() == before) VtolSpecError(s.Validate(), "start_n", "start_m", e);

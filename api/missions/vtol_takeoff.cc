@@ -55,10 +55,10 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   // the full problem straight from the flights on 8/8/12/10 intervals, three
   // mesh-refinement passes at 2e-3, 8 kW rate penalties, rows backed off
   // (0.025 g, 0.05 m/s of climb, 2 m of volume), the refinement passes
-  // warm-started with the previous pass's multipliers, the actuator rates and
-  // positions bounded on their whole interpolants (measured with the AMF
-  // ordering: certified, 158 iterations, 15 s CPU). The request's solver
-  // fields override.
+  // warm-started with the previous pass's multipliers and stopped on the
+  // scaled KKT error, the actuator rates and positions bounded on their whole
+  // interpolants (measured with the AMF ordering: certified, 150 iterations,
+  // 14-15 s CPU). The request's solver fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8, 12, 10};
@@ -68,6 +68,7 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   options->body_rate_penalty_w = 8000.0;
   options->row_backoff = missions::VtolRowBackoff{0.025, 0.05, 2.0};
   options->refine_warm_start = true;
+  options->refine_warm_scaled_termination = true;
   options->bound_actuator_interpolants = true;
   VtolSolverFromJson(solver, 4, options, e);
   if (e->size() == before)

@@ -288,6 +288,8 @@ VtolResult SolveVtolMission(const VtolMission& mission,
       so.mesh.tolerance = options.mesh_tolerance;
       so.mesh.warm_start_duals = options.refine_warm_start;
       so.settings.warm_start_mu_init = options.refine_warm_mu_init;
+      so.settings.warm_start_scaled_termination =
+          options.refine_warm_scaled_termination;
     }
     nlp::OcpSolveResult r = nlp::SolveOcp(full, start_guess, so);
     out.times.full_s = Seconds(t_full);

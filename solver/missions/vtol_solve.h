@@ -33,6 +33,9 @@ struct VtolSolveOptions {
   // barrier parameter.
   bool refine_warm_start = false;
   double refine_warm_mu_init = 1e-6;
+  // The warm-started passes stop on the scaled KKT error and the constraint
+  // violation alone (nlp::Settings::warm_start_scaled_termination).
+  bool refine_warm_scaled_termination = false;
   double phase_tolerance = 1e-3;  // Ipopt tol and constr_viol_tol
   double full_tolerance = 1e-5;
   int phase_max_iterations = 400;

@@ -49,6 +49,13 @@ struct Settings {
       1e-4;  // [mu_init] for starts near a solution (InitialGuess)
   // [mu_init] for primal-dual warm starts (InitialGuess with multipliers).
   double warm_start_mu_init = 1e-6;
+  // Primal-dual warm starts stop on the scaled KKT error (tolerance) and
+  // constraint_tolerance alone: Ipopt's unscaled criteria [dual_inf_tol] 1,
+  // [compl_inf_tol] 1e-4 and [acceptable_compl_inf_tol] 1e-2, in the
+  // objective's own units, are lifted. For an objective of order 1e6 they ask
+  // 1e-6 and 1e-10 relative, far below tolerance, and only add iterations on a
+  // start near the solution. Cold starts keep them.
+  bool warm_start_scaled_termination = false;
   // [mumps_pivot_order] MUMPS' fill-reducing ordering: 0 AMD, 2 AMF, 3 Scotch,
   // 4 PORD, 5 METIS (absent from this build: AMF), 6 QAMD, 7 automatic
   // (Ipopt's default). The automatic choice

@@ -135,6 +135,11 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
     o.SetNumericValue("warm_start_bound_push", 1e-9);
     o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
     o.SetNumericValue("mu_init", settings.warm_start_mu_init);
+    if (settings.warm_start_scaled_termination) {
+      o.SetNumericValue("dual_inf_tol", 1e20);
+      o.SetNumericValue("compl_inf_tol", 1e20);
+      o.SetNumericValue("acceptable_compl_inf_tol", 1e20);
+    }
   } else if (guess.near_solution) {
     o.SetNumericValue("mu_init", settings.warm_mu_init);
     o.SetNumericValue("bound_push", 1e-6);

@@ -59,9 +59,9 @@ TEST(VtolRegression, LandingFromTheFlownGuessOnEightIntervalsPerPhase) {
 
 // The certified take-off configuration of docs/tiltwing.md (the
 // vtol_takeoff API defaults): the full problem from the INDI flights, three
-// mesh-refinement passes (warm-started with the previous multipliers), 8 kW
-// rate penalties, rows backed off, the actuators bounded on their whole
-// interpolants.
+// mesh-refinement passes (warm-started with the previous multipliers and
+// stopped on the scaled KKT error), 8 kW rate penalties, rows backed off, the
+// actuators bounded on their whole interpolants.
 TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   VtolSolveOptions o;
   o.divide_and_conquer = false;
@@ -72,21 +72,24 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.body_rate_penalty_w = 8000.0;
   o.row_backoff = VtolRowBackoff{0.025, 0.05, 2.0};
   o.refine_warm_start = true;
+  o.refine_warm_scaled_termination = true;
   o.bound_actuator_interpolants = true;
   const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
-  // Measured with the AMF ordering: 6.739 MJ in 6.26 + 20.35 + 37.69 + 5.00
-  // s, 158 iterations (121 + 18 + 13 + 6; 184 without the interpolant rows).
+  // Measured with the AMF ordering: 6.739 MJ in 6.26 + 20.36 + 37.69 + 5.00
+  // s, 150 iterations (121 + 15 + 10 + 4; 158 with Ipopt's unscaled
+  // criteria on the warm passes, 184 without the interpolant rows).
   // Before it (MUMPS' automatic ordering, not repeatable): 6.755 MJ in 6.56
   // + 14.15 + 43.76 + 5.00 s; where the first climb ends is not determined by
   // energy (docs/tiltwing.md), so the split follows the iteration path.
   ExpectConvergedNear(r, 6.739, {6.26, 20.35, 37.69, 5.0});
-  // The warm-started passes after the first: 37 iterations measured, 62
-  // cold on the same meshes (before the fixed ordering).
+  // The warm-started passes after the first: 29 iterations measured, 37 with
+  // Ipopt's unscaled criteria, 62 cold on the same meshes (before the fixed
+  // ordering).
   ASSERT_GE(r.mesh_passes.size(), 2u);
   int later = 0;
   for (size_t i = 1; i < r.mesh_passes.size(); ++i)
     later += r.mesh_passes[i].nlp_iterations;
-  EXPECT_LT(later, 62);
+  EXPECT_LT(later, 37);
   EXPECT_TRUE(r.mesh_converged) << r.message;
   // The certificate (re-integration, dense-grid rows, sharp volume) passes.
   EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
@@ -97,8 +100,9 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
 
 // The certified landing configuration (the vtol_landing API defaults): the
 // full problem from the INDI flights on 8 + 8 intervals, six warm-started
-// mesh-refinement passes, 8 kW rate penalties, load factors backed off, the
-// actuator rates and positions bounded on their whole interpolants.
+// mesh-refinement passes (stopped on the scaled KKT error), 8 kW rate
+// penalties, load factors backed off, the actuator rates and positions bounded
+// on their whole interpolants.
 TEST(VtolRegression, LandingFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   VtolSolveOptions o;
   o.divide_and_conquer = false;
@@ -109,12 +113,21 @@ TEST(VtolRegression, LandingFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.body_rate_penalty_w = 8000.0;
   o.row_backoff.load_factor_g = 0.025;
   o.refine_warm_start = true;
+  o.refine_warm_scaled_termination = true;
   o.bound_actuator_interpolants = true;
   const VtolResult r = SolveVtolLanding(VtolLandingSpec{}, o);
-  // Measured with the AMF ordering: 2.135 MJ in 24.45 + 13.29 s, 487
-  // iterations over 6 passes (2.120 MJ in 24.49 + 13.30 s, 407 iterations,
-  // in one run with the automatic ordering).
+  // Measured with the AMF ordering: 2.135 MJ in 24.45 + 13.29 s, 400
+  // iterations over 6 passes (213 + 41 + 53 + 53 + 24 + 16; 487 with
+  // Ipopt's unscaled criteria on the warm passes, the same energy and phase
+  // times; 2.120 MJ in 24.49 + 13.30 s, 407 iterations, in one run with the
+  // automatic ordering).
   ExpectConvergedNear(r, 2.135, {24.45, 13.29});
+  // The warm-started passes after the first: 187 iterations measured, 274
+  // with Ipopt's unscaled criteria.
+  int later = 0;
+  for (size_t i = 1; i < r.mesh_passes.size(); ++i)
+    later += r.mesh_passes[i].nlp_iterations;
+  EXPECT_LT(later, 274);
   EXPECT_TRUE(r.mesh_converged) << r.message;
   EXPECT_TRUE(r.certificate.passed) << r.certificate.message;
   EXPECT_EQ(r.status, VtolStatus::kSolved) << r.message;

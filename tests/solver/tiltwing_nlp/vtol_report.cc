@@ -9,7 +9,8 @@
 // climb-gradient back-off (m/s), VOLBO = volume back-off (m), WARM = warm
 // start of the refinement passes with the previous multipliers, at this
 // initial barrier parameter, ORDER = MUMPS ordering (default 2, AMF), RATEINT =
-// actuator rate and position bounds on the whole interpolants.
+// actuator rate and position bounds on the whole interpolants, SCALEDTERM =
+// the warm-started passes stopped on the scaled KKT error alone.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -46,6 +47,7 @@ int main(int argc, char** argv) {
     o.refine_warm_start = true;
     o.refine_warm_mu_init = std::atof(s);
   }
+  if (std::getenv("SCALEDTERM")) o.refine_warm_scaled_termination = true;
   if (const char* s = std::getenv("BODYW"))
     o.body_rate_penalty_w = std::atof(s);
   if (const char* s = std::getenv("NBO"))
