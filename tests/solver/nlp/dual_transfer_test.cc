@@ -144,5 +144,34 @@ TEST(WarmRefinement, SameOptimumInFewerIterationsThanCold) {
   EXPECT_LT(warm_later, cold_later);
 }
 
+TEST(WarmRefinement, ScaledTerminationLeavesColdSolvesAloneAndKeepsTheOptimum) {
+  const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
+  MeshRefinementSettings m;
+  m.tolerance = 1e-7;
+  m.warm_start_duals = true;
+  Settings plain, scaled;
+  scaled.warm_start_scaled_termination = true;
+  const RefinementResult a = SolveWithMeshRefinement(
+      pr, {PhaseMesh::Uniform(4)}, plain, m, testing::BrachistochroneGuess());
+  const RefinementResult b = SolveWithMeshRefinement(
+      pr, {PhaseMesh::Uniform(4)}, scaled, m, testing::BrachistochroneGuess());
+  ASSERT_TRUE(a.is_solved()) << a.message;
+  ASSERT_TRUE(b.is_solved()) << b.message;
+  ASSERT_GT(b.passes.size(), 1u);
+  // The first pass is cold: the option must not reach it.
+  EXPECT_EQ(b.passes[0].nlp_iterations, a.passes[0].nlp_iterations);
+  EXPECT_EQ(b.passes[0].objective, a.passes[0].objective);
+  // Warm passes stop on the scaled error alone: never later, same optimum.
+  int a_later = 0, b_later = 0;
+  for (size_t i = 1; i < a.passes.size(); ++i)
+    a_later += a.passes[i].nlp_iterations;
+  for (size_t i = 1; i < b.passes.size(); ++i)
+    b_later += b.passes[i].nlp_iterations;
+  EXPECT_LE(b_later, a_later);
+  const double exact = testing::BrachistochroneTime(2.0, 1.0, 9.81);
+  EXPECT_NEAR(b.final.objective, exact, 1e-6 * exact);
+  EXPECT_LE(b.max_error, 1e-7);
+}
+
 }  // namespace
 }  // namespace vertiplan::nlp
