@@ -141,9 +141,12 @@ TEST(ServicePlansProcess, CancelDuringSolveAndExpiryInQueue) {
   DaemonProcess d({"--workers", "1"});
   ASSERT_GT(d.port(), 0);
   auto cli = Connect(d.port());
-  // A finer mesh: seconds of solve, so the cancel below lands mid-solve.
+  // The paper mode's two-cycle never converges: up to 10000 iterations (about
+  // a minute), so the cancel below lands mid-solve however fast the solver
+  // gets (a finer robust mesh finished first in about 1 of 6 runs).
   auto blocker = CruiseDescent("cd-cancel");
-  blocker["mission"]["segments"] = {{"cruise", 200}, {"descent", 200}};
+  blocker["solver"] = {
+      {"method", "scp"}, {"mode", "paper"}, {"max_iterations", 10000}};
   ASSERT_EQ(PostJson(*cli, blocker)->status, 202);
   // Running before the next job arrives: a job with a deadline would
   // otherwise be queued ahead of it (earliest deadline first).

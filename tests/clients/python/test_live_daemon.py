@@ -158,9 +158,13 @@ class LiveSolveTest(unittest.TestCase):
         self.assertIn(rid, [j["id"] for j in self.c.list(state="succeeded")])
 
     def test_cancel_while_running(self):
-        # A site of its own: no warm start can shorten this solve.
+        # A site of its own: no warm start can shorten this solve; the paper
+        # mode's two-cycle never converges, so the solve outlasts the cancel
+        # (the robust one takes tens of milliseconds).
         req = scenario1("py-cancel-" + str(uuid.uuid4()))
         req["site_id"] = "cancel-site-" + req["request_id"][-8:]
+        req["solver"] = {"method": "scp", "mode": "paper",
+                         "max_iterations": 10000}
         job = self.c.submit(req)
         self.assertIn(job["state"], ("queued", "running"))
         until = time.monotonic() + 30
