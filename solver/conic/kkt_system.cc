@@ -948,7 +948,8 @@ void KktSystem::SolveRefine(int count, const double* rel_floor) {
     }
     if (na == 0) break;
     for (int a = 0; a < na; ++a) {
-      act[a]->dx = act[a]->r;
+      // r is rewritten in full by the residual below before it is read.
+      std::swap(act[a]->dx, act[a]->r);
       ReduceRhs(act[a]->rb.data(), act[a]->dx.data());
     }
     if (na == 2 && !use_eigen_) {

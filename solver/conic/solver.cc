@@ -587,7 +587,7 @@ Status Solver::Impl::Run() {
       }
       // Constant direction K [x2; z2] = [-q; b] and the affine one, sharing
       // the passes over the factor.
-      d_s.setZero();
+      d_s.head(p).setZero();
       if (m) {
         cones.LambdaSquared(lam2.data());
         d_s.tail(m) = -lam2.head(m);
