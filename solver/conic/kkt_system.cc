@@ -744,29 +744,62 @@ void KktSystem::ReduceRhs(const double* rb, double* v) const {
   }
 }
 
+// Forced inline: called per cone on the refinement path.
+[[gnu::always_inline]] inline void KktSystem::RecoverCone(int cc,
+                                                          const double* v,
+                                                          const double* rb,
+                                                          double* zb) const {
+  // z = H^-1 (G x - r) = eta^-2 (2 Jw (Jw)'q - J q).
+  const int first = cs_first_[cc], last = cs_first_[cc + 1];
+  const int k = last - first;
+  const double* w = cs_w_.data() + first - nbounds_;
+  double* z = zb + first;
+  // q into z first (G's t-row is empty).
+  for (int a = first; a < last; ++a) {
+    z[a - first] = (bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0) - rb[a];
+  }
+  double jwq = w[0] * z[0];
+  for (int i = 1; i < k; ++i) jwq -= w[i] * z[i];
+  const double ie2 = cs_ie2_[cc];
+  z[0] = ie2 * (2.0 * w[0] * jwq - z[0]);
+  for (int i = 1; i < k; ++i) z[i] = ie2 * (z[i] - 2.0 * w[i] * jwq);
+}
+
+[[gnu::always_inline]] inline double KktSystem::ConeRows(int cc,
+                                                         const double* x,
+                                                         const double* zb,
+                                                         const double* bb,
+                                                         double* rb) const {
+  // G x - H z with H z = eta^2 (2 w w'z - J z); with bb, bb minus that and
+  // its inf-norm.
+  const int first = cs_first_[cc], last = cs_first_[cc + 1];
+  const int k = last - first;
+  const double* w = cs_w_.data() + first - nbounds_;
+  const double* z = zb + first;
+  double wz = 0.0;
+  for (int i = 0; i < k; ++i) wz += w[i] * z[i];
+  const double e2 = cs_e2_[cc];
+  double m = 0.0;
+  for (int a = first; a < last; ++a) {
+    const int i = a - first;
+    const double hz = e2 * (2.0 * w[i] * wz - (i == 0 ? z[i] : -z[i]));
+    const double gx = bnd_px_[a] >= 0 ? bnd_g_[a] * x[bnd_px_[a]] : 0.0;
+    if (bb) {
+      rb[a] = bb[a] - (gx - hz);
+      m = std::max(m, std::abs(rb[a]));
+    } else {
+      rb[a] = gx - hz;
+    }
+  }
+  return m;
+}
+
 void KktSystem::RecoverBounds(const double* v, const double* rb,
                               double* zb) const {
   for (int k = 0; k < nbounds_; ++k) {
     zb[k] = (bnd_g_[k] * v[bnd_px_[k]] - rb[k]) * bnd_inv_[k];
   }
-  // Condensed SOCs: z = H^-1 (G x - r) = eta^-2 (2 Jw (Jw)'q - J q).
-  const int ncs = condensed_cones();
-  for (int cc = 0; cc < ncs; ++cc) {
-    const int first = cs_first_[cc], last = cs_first_[cc + 1];
-    const int k = last - first;
-    const double* w = cs_w_.data() + first - nbounds_;
-    double* z = zb + first;
-    // q into z first (G's t-row is empty).
-    for (int a = first; a < last; ++a) {
-      z[a - first] =
-          (bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0) - rb[a];
-    }
-    double jwq = w[0] * z[0];
-    for (int i = 1; i < k; ++i) jwq -= w[i] * z[i];
-    const double ie2 = cs_ie2_[cc];
-    z[0] = ie2 * (2.0 * w[0] * jwq - z[0]);
-    for (int i = 1; i < k; ++i) z[i] = ie2 * (z[i] - 2.0 * w[i] * jwq);
-  }
+  for (int cc = 0; cc < condensed_cones(); ++cc) RecoverCone(cc, v, rb, zb);
 }
 
 double KktSystem::EliminatedRowsResidual(const double* bb, const double* x,
@@ -774,28 +807,15 @@ double KktSystem::EliminatedRowsResidual(const double* bb, const double* x,
   for (int k = 0; k < nbounds_; ++k) {
     rb[k] = bnd_g_[k] * x[bnd_px_[k]] - bnd_h_[k] * zb[k];
   }
-  // Condensed SOCs: H z = eta^2 (2 w w'z - J z).
-  const int ncs = condensed_cones();
-  for (int cc = 0; cc < ncs; ++cc) {
-    const int first = cs_first_[cc], last = cs_first_[cc + 1];
-    const int k = last - first;
-    const double* w = cs_w_.data() + first - nbounds_;
-    const double* z = zb + first;
-    double wz = 0.0;
-    for (int i = 0; i < k; ++i) wz += w[i] * z[i];
-    const double e2 = cs_e2_[cc];
-    for (int a = first; a < last; ++a) {
-      const int i = a - first;
-      const double hz = e2 * (2.0 * w[i] * wz - (i == 0 ? z[i] : -z[i]));
-      const double gx = bnd_px_[a] >= 0 ? bnd_g_[a] * x[bnd_px_[a]] : 0.0;
-      rb[a] = gx - hz;
-    }
+  for (int cc = 0; cc < condensed_cones(); ++cc) {
+    ConeRows(cc, x, zb, nullptr, rb);
   }
   return nb_ > 0 ? SubtractNorm(bb, rb, nb_) : 0.0;
 }
 
 double KktSystem::RecoverBoundsResidual(const double* v, const double* bb,
                                         double* zb, double* rb) const {
+  // The bound rows in one pass (their recovery and residual share g v_j).
   double m = 0.0;
   for (int k = 0; k < nbounds_; ++k) {
     const double gx = bnd_g_[k] * v[bnd_px_[k]];
@@ -805,32 +825,9 @@ double KktSystem::RecoverBoundsResidual(const double* v, const double* bb,
     rb[k] = d;
     m = std::max(m, std::abs(d));
   }
-  const int ncs = condensed_cones();
-  for (int cc = 0; cc < ncs; ++cc) {
-    const int first = cs_first_[cc], last = cs_first_[cc + 1];
-    const int k = last - first;
-    const double* w = cs_w_.data() + first - nbounds_;
-    double* z = zb + first;
-    for (int a = first; a < last; ++a) {
-      z[a - first] =
-          (bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0) - bb[a];
-    }
-    double jwq = w[0] * z[0];
-    for (int i = 1; i < k; ++i) jwq -= w[i] * z[i];
-    const double ie2 = cs_ie2_[cc];
-    z[0] = ie2 * (2.0 * w[0] * jwq - z[0]);
-    for (int i = 1; i < k; ++i) z[i] = ie2 * (z[i] - 2.0 * w[i] * jwq);
-    double wz = 0.0;
-    for (int i = 0; i < k; ++i) wz += w[i] * z[i];
-    const double e2 = cs_e2_[cc];
-    for (int a = first; a < last; ++a) {
-      const int i = a - first;
-      const double hz = e2 * (2.0 * w[i] * wz - (i == 0 ? z[i] : -z[i]));
-      const double gx = bnd_px_[a] >= 0 ? bnd_g_[a] * v[bnd_px_[a]] : 0.0;
-      const double d = bb[a] - (gx - hz);
-      rb[a] = d;
-      m = std::max(m, std::abs(d));
-    }
+  for (int cc = 0; cc < condensed_cones(); ++cc) {
+    RecoverCone(cc, v, bb, zb);
+    m = std::max(m, ConeRows(cc, v, zb, bb, rb));
   }
   return m;
 }

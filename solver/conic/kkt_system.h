@@ -140,6 +140,11 @@ class KktSystem {
   void ReduceRhs(const double* rb, double* v) const;
   // zb = (g v_j - rb) / (H + eps).
   void RecoverBounds(const double* v, const double* rb, double* zb) const;
+  // Condensed cone cc: its z from v and rb, and its rows G x - H z into rb
+  // (bb - (G x - H z) with bb, returning the inf-norm).
+  void RecoverCone(int cc, const double* v, const double* rb, double* zb) const;
+  double ConeRows(int cc, const double* x, const double* zb, const double* bb,
+                  double* rb) const;
   // Residual of the full unregularised system at (x, zb) against (b, bb),
   // into (r, rb); returns its inf-norm.
   double Residual(const Rhs& q, const double* x, const double* zb, double* r,

@@ -116,6 +116,14 @@ TEST_F(DualTransfer, RefinedMeshKeepsTheUnchangedIntervalsAndNearlyStationary) {
   EXPECT_EQ(out.size(), 0);
 }
 
+// Iterations of the passes after the first (the warm-started ones).
+int LaterPassIterations(const RefinementResult& r) {
+  int sum = 0;
+  for (size_t i = 1; i < r.passes.size(); ++i)
+    sum += r.passes[i].nlp_iterations;
+  return sum;
+}
+
 TEST(WarmRefinement, SameOptimumInFewerIterationsThanCold) {
   const auto pr = testing::BrachistochroneProblem(2.0, 1.0);
   MeshRefinementSettings m;
@@ -136,12 +144,7 @@ TEST(WarmRefinement, SameOptimumInFewerIterationsThanCold) {
   // The first pass is the same cold solve; the later ones start from the
   // primal-dual point of the previous.
   EXPECT_EQ(warm.passes[0].nlp_iterations, cold.passes[0].nlp_iterations);
-  int cold_later = 0, warm_later = 0;
-  for (size_t i = 1; i < cold.passes.size(); ++i)
-    cold_later += cold.passes[i].nlp_iterations;
-  for (size_t i = 1; i < warm.passes.size(); ++i)
-    warm_later += warm.passes[i].nlp_iterations;
-  EXPECT_LT(warm_later, cold_later);
+  EXPECT_LT(LaterPassIterations(warm), LaterPassIterations(cold));
 }
 
 TEST(WarmRefinement, ScaledTerminationLeavesColdSolvesAloneAndKeepsTheOptimum) {
@@ -162,12 +165,7 @@ TEST(WarmRefinement, ScaledTerminationLeavesColdSolvesAloneAndKeepsTheOptimum) {
   EXPECT_EQ(b.passes[0].nlp_iterations, a.passes[0].nlp_iterations);
   EXPECT_EQ(b.passes[0].objective, a.passes[0].objective);
   // Warm passes stop on the scaled error alone: never later, same optimum.
-  int a_later = 0, b_later = 0;
-  for (size_t i = 1; i < a.passes.size(); ++i)
-    a_later += a.passes[i].nlp_iterations;
-  for (size_t i = 1; i < b.passes.size(); ++i)
-    b_later += b.passes[i].nlp_iterations;
-  EXPECT_LE(b_later, a_later);
+  EXPECT_LE(LaterPassIterations(b), LaterPassIterations(a));
   const double exact = testing::BrachistochroneTime(2.0, 1.0, 9.81);
   EXPECT_NEAR(b.final.objective, exact, 1e-6 * exact);
   EXPECT_LE(b.max_error, 1e-7);
