@@ -57,8 +57,9 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   // (0.025 g, 0.05 m/s of climb, 2 m of volume), the refinement passes
   // warm-started with the previous pass's multipliers and stopped on the
   // scaled KKT error, the actuator rates and positions bounded on their whole
-  // interpolants (measured with the AMF ordering: certified, 150 iterations,
-  // 14-15 s CPU). The request's solver fields override.
+  // interpolants, exact Hessians by forward-over-reverse (certified, 141
+  // iterations, 10.9 s CPU on a machine where the differenced Hessians took
+  // 20.4 s). The request's solver fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8, 12, 10};
@@ -70,6 +71,7 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   options->refine_warm_start = true;
   options->refine_warm_scaled_termination = true;
   options->bound_actuator_interpolants = true;
+  options->reverse_mode_hessian = true;
   VtolSolverFromJson(solver, 4, options, e);
   if (e->size() == before)
     VtolSpecError(s.Validate(), "waypoint_n", "waypoint_m", e);

@@ -236,6 +236,12 @@ void TiltwingPathConstraint::Evaluate(const ocp::Ad2Vector& x,
                                       ocp::Ad2Vector& g) const {
   Eval<ocp::Ad2>(x, u, g);
 }
+void TiltwingPathConstraint::EvaluateReverse(const ocp::RevVector& x,
+                                             const ocp::RevVector& u,
+                                             const ocp::RevVector& /*p*/,
+                                             ocp::RevVector& g) const {
+  Eval<ocp::Rev>(x, u, g);
+}
 
 template <class S, class X, class U>
 S TiltwingElectricPower::Eval(const X& x, const U& u) const {
@@ -269,6 +275,11 @@ ocp::Ad2 TiltwingElectricPower::Evaluate(const ocp::Ad2Vector& x,
                                          const ocp::Ad2Vector& u,
                                          const ocp::Ad2Vector& /*p*/) const {
   return Eval<ocp::Ad2>(x, u);
+}
+ocp::Rev TiltwingElectricPower::EvaluateReverse(
+    const ocp::RevVector& x, const ocp::RevVector& u,
+    const ocp::RevVector& /*p*/) const {
+  return Eval<ocp::Rev>(x, u);
 }
 
 template double VtolSurfaceFloor<double>(const VtolProcedureVolume&,

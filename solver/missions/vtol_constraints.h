@@ -7,6 +7,7 @@
 #include "solver/missions/vtol_procedure.h"
 #include "solver/models/tiltwing.h"
 #include "solver/ocp/path_constraint.h"
+#include "solver/ocp/reverse_evaluable.h"
 #include "solver/ocp/running_cost.h"
 
 namespace vertiplan::missions {
@@ -69,7 +70,8 @@ struct VtolRowBackoff {
 // All path rows of one tilt-wing phase, normalised to O(1):
 // [n_x, n_y, n_z, T_i/100 (8), Q_m,i/Q_max (8), P_i/P_max (8),
 //  sum P_i/P_tot,max, optional rows of VtolPhaseRows].
-class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
+class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint,
+                                     public ocp::ReversePathConstraint {
  public:
   TiltwingPathConstraint(std::shared_ptr<const models::TiltwingModel> model,
                          const models::TiltwingLimits& limits,
@@ -86,6 +88,9 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
                 const ocp::Ad1Vector& p, ocp::Ad1Vector& g) const override;
   void Evaluate(const ocp::Ad2Vector& x, const ocp::Ad2Vector& u,
                 const ocp::Ad2Vector& p, ocp::Ad2Vector& g) const override;
+  void EvaluateReverse(const ocp::RevVector& x, const ocp::RevVector& u,
+                       const ocp::RevVector& p,
+                       ocp::RevVector& g) const override;
 
   // Name of row i (for certificates).
   std::string RowName(int i) const;
@@ -121,7 +126,8 @@ class TiltwingPathConstraint final : public ocp::NonconvexPathConstraint {
 // body_rate_weight_w * sum (p, q, r / 0.2 rad/s)^2: the lateral states cost
 // next to no energy, and on a coarse mesh they otherwise swing between the
 // Table 4 bounds from node to node.
-class TiltwingElectricPower final : public ocp::RunningCost {
+class TiltwingElectricPower final : public ocp::RunningCost,
+                                    public ocp::ReverseRunningCost {
  public:
   explicit TiltwingElectricPower(
       std::shared_ptr<const models::TiltwingModel> model,
@@ -137,6 +143,8 @@ class TiltwingElectricPower final : public ocp::RunningCost {
                     const ocp::Ad1Vector& p) const override;
   ocp::Ad2 Evaluate(const ocp::Ad2Vector& x, const ocp::Ad2Vector& u,
                     const ocp::Ad2Vector& p) const override;
+  ocp::Rev EvaluateReverse(const ocp::RevVector& x, const ocp::RevVector& u,
+                           const ocp::RevVector& p) const override;
 
  private:
   template <class S, class X, class U>

@@ -69,6 +69,7 @@ nlp::OcpSolveOptions SolveOptions(const VtolSolveOptions& o, double tol,
   so.settings.print_level = o.print_level;
   so.settings.exact_hessian = exact;
   so.settings.differenced_hessian = o.differenced_hessian;
+  so.settings.reverse_mode_hessian = o.reverse_mode_hessian;
   so.settings.bound_control_interpolant = o.bound_actuator_interpolants;
   if (o.bound_actuator_interpolants) {
     for (int i = 0; i < models::kNumActuators; ++i) {

@@ -68,6 +68,13 @@ struct VtolSolveOptions {
   // or by nested AD (false; the tilt-wing loads on Ad2 cost about 100x their
   // Ad1 Jacobian).
   bool differenced_hessian = true;
+  // Exact second derivatives by forward-over-reverse mode instead
+  // (nlp::Settings::reverse_mode_hessian; the tilt-wing model, cost and path
+  // rows are taped), several times cheaper than the differences per point.
+  // Off by default: on the landing the changed rounding leads the iterates
+  // elsewhere (docs/tiltwing.md, "Reverse mode"); the take-off API turns it
+  // on.
+  bool reverse_mode_hessian = false;
   std::string mu_strategy = "adaptive";  // Ipopt's, every stage
   // MUMPS' ordering, every stage (nlp::Settings::mumps_pivot_order): AMF.
   // Ipopt's automatic choice (7) made repeated runs of the refined missions

@@ -11,6 +11,7 @@
 #include "solver/models/tiltwing_loads.h"
 #include "solver/models/tiltwing_parameters.h"
 #include "solver/ocp/dynamics_model.h"
+#include "solver/ocp/reverse_evaluable.h"
 
 namespace vertiplan::models {
 
@@ -37,7 +38,8 @@ inline constexpr int kNumTiltwingStates = kActuator0 + kNumActuators;
 // 6-DoF tilt-wing eVTOL, eqs. (1)-(9) of the take-off and landing paper with
 // the strip / momentum-theory loads of tiltwing_loads.h. No wind (air-relative
 // velocity = kinematic), flat non-rotating Earth, constant mass and inertia.
-class TiltwingModel final : public ocp::ModelBase<TiltwingModel> {
+class TiltwingModel final : public ocp::ModelBase<TiltwingModel>,
+                            public ocp::ReverseDynamics {
  public:
   explicit TiltwingModel(const TiltwingParameters& params = {});
 
@@ -48,6 +50,12 @@ class TiltwingModel final : public ocp::ModelBase<TiltwingModel> {
   std::vector<std::string> control_names() const override;
   void JacobianPattern(Eigen::Ref<Eigen::MatrixXi> A,
                        Eigen::Ref<Eigen::MatrixXi> B) const override;
+
+  void EvaluateReverse(const ocp::RevVector& x, const ocp::RevVector& u,
+                       const ocp::RevVector& p,
+                       ocp::RevVector& xdot) const override {
+    Dynamics<ocp::Rev>(x, u, p, xdot);
+  }
 
   const TiltwingParameters& parameters() const { return params_; }
 
@@ -128,6 +136,9 @@ namespace tiltwing_detail {
 // Bitwise equality of two scalars, derivatives included (NaN never matches
 // itself, which only costs a recomputation).
 inline bool SameScalar(double a, double b) { return a == b; }
+inline bool SameScalar(const ocp::Rev& a, const ocp::Rev& b) {
+  return ocp::rev_detail::Same(a, b);
+}
 template <class D>
 bool SameScalar(const Eigen::AutoDiffScalar<D>& a,
                 const Eigen::AutoDiffScalar<D>& b) {

@@ -3,6 +3,10 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <type_traits>
+#include <vector>
+
+#include "solver/ocp/reverse_evaluable.h"
 
 namespace vertiplan::nlp {
 namespace {
@@ -20,6 +24,10 @@ double Constant<double>(double value, int) {
 template <>
 ocp::Ad1 Constant<ocp::Ad1>(double value, int n) {
   return ocp::Ad1(value, Eigen::VectorXd::Zero(n));
+}
+template <>
+ocp::Rev Constant<ocp::Rev>(double value, int) {
+  return ocp::Rev(value);
 }
 template <>
 ocp::Ad2 Constant<ocp::Ad2>(double value, int n) {
@@ -41,6 +49,20 @@ class PhaseFunctions final : public transcription::NodeFunctions {
       if (c.cx.norm() + c.cu.norm() > 0.0) ng_ += 1;
     }
     for (const auto& c : phase.nonconvex_constraints) ng_ += c->size();
+    // Reverse mode only when every nonlinear part can be taped.
+    reverse_model_ =
+        dynamic_cast<const ocp::ReverseDynamics*>(phase.model.get());
+    reverse_ = reverse_model_ != nullptr;
+    if (phase.running_cost) {
+      reverse_cost_ = dynamic_cast<const ocp::ReverseRunningCost*>(
+          phase.running_cost.get());
+      reverse_ = reverse_ && reverse_cost_ != nullptr;
+    }
+    for (const auto& c : phase.nonconvex_constraints) {
+      reverse_constraints_.push_back(
+          dynamic_cast<const ocp::ReversePathConstraint*>(c.get()));
+      reverse_ = reverse_ && reverse_constraints_.back() != nullptr;
+    }
   }
   int num_states() const override { return nx_; }
   int num_controls() const override { return nu_; }
@@ -53,6 +75,34 @@ class PhaseFunctions final : public transcription::NodeFunctions {
   }
   void Evaluate(const ocp::Ad2Vector& z, ocp::Ad2Vector& out) const override {
     Eval(z, out);
+  }
+  bool WeightedHessian(const double* z, const double* w,
+                       const std::vector<int>& cols,
+                       Eigen::MatrixXd& h) const override {
+    if (!reverse_) return false;
+    // Per thread: one PhaseFunctions may serve solves on several threads.
+    static thread_local ocp::RevTape tape;
+    static thread_local ocp::RevVector zr, out;
+    const int nz = nx_ + nu_;
+    tape.Begin();
+    zr.resize(nz);
+    for (int a = 0; a < nz; ++a) zr[a] = tape.Variable(z[a]);
+    Eval(zr, out);
+    tape.End();
+    tape.ClearAdjoints();
+    for (int k = 0; k < out.size(); ++k) {
+      if (w[k] != 0.0) tape.AddSeed(out[k], w[k]);
+    }
+    tape.Sweep();
+    const int first_op = nz > 0 ? zr[nz - 1].i + 1 : 1;
+    h.setZero(nz, nz);
+    for (int c : cols) {
+      tape.ClearTangents();
+      tape.SetTangent(zr[c].i, 1.0);
+      tape.TangentSweep(first_op);
+      for (int b : cols) h(b, c) = tape.second(zr[b].i);
+    }
+    return true;
   }
 
   void Bounds(Eigen::VectorXd& lo, Eigen::VectorXd& hi) const {
@@ -112,7 +162,8 @@ class PhaseFunctions final : public transcription::NodeFunctions {
     // Constants get as many derivatives as the inputs carry (the
     // differenced Hessian seeds fewer than nx + nu).
     int n = nx_ + nu_;
-    if constexpr (!std::is_same_v<S, double>) {
+    constexpr bool kReverse = std::is_same_v<S, ocp::Rev>;
+    if constexpr (!std::is_same_v<S, double> && !kReverse) {
       if (z.size() > 0) n = static_cast<int>(z[0].derivatives().size());
     }
     out.resize(nx_ + 1 + ng_);
@@ -125,6 +176,8 @@ class PhaseFunctions final : public transcription::NodeFunctions {
       phase_.model->Evaluate(ocp::ConstVectorRef(x), ocp::ConstVectorRef(u),
                              ocp::ConstVectorRef(p), xd);
       xdot = xd;
+    } else if constexpr (kReverse) {
+      reverse_model_->EvaluateReverse(x, u, p, xdot);
     } else {
       phase_.model->Evaluate(x, u, p, xdot);
     }
@@ -135,6 +188,8 @@ class PhaseFunctions final : public transcription::NodeFunctions {
       out[nx_] = phase_.running_cost->Evaluate(ocp::ConstVectorRef(x),
                                                ocp::ConstVectorRef(u),
                                                ocp::ConstVectorRef(p));
+    } else if constexpr (kReverse) {
+      out[nx_] = reverse_cost_->EvaluateReverse(x, u, p);
     } else {
       out[nx_] = phase_.running_cost->Evaluate(x, u, p);
     }
@@ -173,11 +228,16 @@ class PhaseFunctions final : public transcription::NodeFunctions {
       out[r++] = lhs - rhs * rhs;
       if (c.cx.norm() + c.cu.norm() > 0.0) out[r++] = rhs;
     }
-    for (const auto& c : phase_.nonconvex_constraints) {
+    for (size_t ci = 0; ci < phase_.nonconvex_constraints.size(); ++ci) {
+      const auto& c = phase_.nonconvex_constraints[ci];
       if constexpr (std::is_same_v<S, double>) {
         Eigen::VectorXd g(c->size());
         c->Evaluate(ocp::ConstVectorRef(x), ocp::ConstVectorRef(u),
                     ocp::ConstVectorRef(p), g);
+        out.segment(r, c->size()) = g;
+      } else if constexpr (kReverse) {
+        Eigen::Matrix<S, -1, 1> g(c->size());
+        reverse_constraints_[ci]->EvaluateReverse(x, u, p, g);
         out.segment(r, c->size()) = g;
       } else {
         Eigen::Matrix<S, -1, 1> g(c->size());
@@ -190,6 +250,10 @@ class PhaseFunctions final : public transcription::NodeFunctions {
 
   const ocp::Phase& phase_;
   int nx_ = 0, nu_ = 0, ng_ = 0;
+  bool reverse_ = false;
+  const ocp::ReverseDynamics* reverse_model_ = nullptr;
+  const ocp::ReverseRunningCost* reverse_cost_ = nullptr;
+  std::vector<const ocp::ReversePathConstraint*> reverse_constraints_;
 };
 
 // c_x' x(tf) + c_t duration, on e = [x0; xf; duration].

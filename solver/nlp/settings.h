@@ -36,6 +36,12 @@ struct Settings {
   // of nested AD (one Ad2 evaluation per point). Much cheaper for large
   // models (tilt-wing: about 20x); relative error about 1e-7.
   bool differenced_hessian = false;
+  // With exact_hessian: exact second derivatives by forward-over-reverse
+  // mode (one taped evaluation per point, one tangent sweep per column)
+  // where a phase's model, running cost and path constraints implement the
+  // ocp::Reverse* interfaces (tilt-wing); elsewhere, and when false, as
+  // differenced_hessian says.
+  bool reverse_mode_hessian = false;
   // Hermite-Simpson: keep the quadratic control interpolant inside the
   // control bounds between the collocation points too (InterpolantRows: one
   // linear row per interval and bounded control). false: the bounds hold at

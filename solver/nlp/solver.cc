@@ -65,6 +65,7 @@ Result SolveImpl(const transcription::CollocationProblem& problem,
       settings.differenced_hessian
           ? transcription::Collocation::HessianMode::kDifferencedGradient
           : transcription::Collocation::HessianMode::kNestedAd);
+  nlp.set_reverse_hessian(settings.reverse_mode_hessian);
   InterpolantRows extra =
       InterpolantRows::Build(problem, nlp, settings.bound_control_interpolant,
                              settings.bound_integrator_states);

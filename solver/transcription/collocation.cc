@@ -588,7 +588,17 @@ void Collocation::WalkHessian(const double* v, double obj_factor,
         w.head(lay.nx + 1) = sigma * c.head(lay.nx + 1);
         for (int k = 0; k < lay.ng; ++k)
           w[lay.nx + 1 + k] = lambda[path_row(pi, j) + k];
-        if (hessian_mode_ == HessianMode::kDifferencedGradient) {
+        if (reverse_hessian_ &&
+            fn.WeightedHessian(v + v0, w.data(), lay.hess_columns, hz_)) {
+          // Exact: symmetric up to rounding, symmetrised so that the lower
+          // triangle (all the NLP reads) is the average of both.
+          for (size_t p2 = 0; p2 < lay.hess_columns.size(); ++p2) {
+            for (size_t q = p2 + 1; q < lay.hess_columns.size(); ++q) {
+              const int a = lay.hess_columns[p2], b = lay.hess_columns[q];
+              hz_(a, b) = hz_(b, a) = 0.5 * (hz_(a, b) + hz_(b, a));
+            }
+          }
+        } else if (hessian_mode_ == HessianMode::kDifferencedGradient) {
           DifferencedHessian(lay, fn, v + v0, j, w);
         } else {
           const Eigen::VectorXd z =

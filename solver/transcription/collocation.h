@@ -37,6 +37,12 @@ class Collocation {
   enum class HessianMode { kNestedAd, kDifferencedGradient };
   void set_hessian_mode(HessianMode mode) { hessian_mode_ = mode; }
   HessianMode hessian_mode() const { return hessian_mode_; }
+  // Whatever the mode: exact second derivatives by forward-over-reverse
+  // where a phase's node functions can be taped (NodeFunctions::
+  // WeightedHessian: one recording per point and one tangent sweep per
+  // Hessian column, cheaper than either mode above); the mode elsewhere.
+  void set_reverse_hessian(bool on) { reverse_hessian_ = on; }
+  bool reverse_hessian() const { return reverse_hessian_; }
 
   // The problem must outlive this object.
   std::string Setup(const CollocationProblem& problem,
@@ -129,6 +135,7 @@ class Collocation {
   std::vector<PhaseMesh> meshes_;
   CollocationScheme scheme_ = CollocationScheme::kHermiteSimpson;
   HessianMode hessian_mode_ = HessianMode::kNestedAd;
+  bool reverse_hessian_ = false;
   std::vector<PhaseLayout> layout_;
   int num_vars_ = 0, num_cons_ = 0, dur0_ = 0;
   std::vector<int> link_row_;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "solver/ocp/autodiff.h"
 
@@ -23,6 +24,15 @@ class NodeFunctions {
                         Eigen::VectorXd& out) const = 0;
   virtual void Evaluate(const ocp::Ad1Vector& z, ocp::Ad1Vector& out) const = 0;
   virtual void Evaluate(const ocp::Ad2Vector& z, ocp::Ad2Vector& out) const = 0;
+  // h (resized to nz x nz, nz = nx + nu) = the Hessian of w' out at z
+  // (w has num_outputs() entries) in the rows and columns `cols` (zero
+  // elsewhere), exact, by forward-over-reverse mode, when every part of the
+  // functions can be taped; false (h untouched) otherwise.
+  virtual bool WeightedHessian(const double* /*z*/, const double* /*w*/,
+                               const std::vector<int>& /*cols*/,
+                               Eigen::MatrixXd& /*h*/) const {
+    return false;
+  }
 };
 
 // A Mayer term of one phase, phi(e) with e = [x(t0); x(tf); duration].

@@ -1,6 +1,7 @@
 // The differenced Hessian of the Lagrangian (forward differences of exact
-// Ad1 gradients) against the nested-AD (Ad2) one on tilt-wing phases, and
-// the shared loads against a fresh evaluation.
+// Ad1 gradients) and the reverse-mode one (forward-over-reverse, exact)
+// against the nested-AD (Ad2) one on tilt-wing phases, and the shared loads
+// against a fresh evaluation.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -45,8 +46,10 @@ Eigen::VectorXd PerturbedPoint(const Collocation& nlp,
 
 std::vector<double> Hessian(Collocation& nlp, const Eigen::VectorXd& v,
                             const Eigen::VectorXd& lambda,
-                            Collocation::HessianMode mode) {
+                            Collocation::HessianMode mode,
+                            bool reverse = false) {
   nlp.set_hessian_mode(mode);
+  nlp.set_reverse_hessian(reverse);
   std::vector<double> h(nlp.hessian_nnz());
   nlp.HessianValues(v.data(), 0.7, lambda.data(), h.data());
   return h;
@@ -91,6 +94,22 @@ void ExpectHessiansAgree(const ocp::MultiPhaseProblem& full, int phase,
     EXPECT_LT(std::sqrt(err2 / norm2), 1e-6)
         << "phase " << phase << " seed " << seed;
     EXPECT_LT(worst, 1.0) << "phase " << phase << " seed " << seed;
+    // Both exact: they agree to rounding.
+    const std::vector<double> rev =
+        Hessian(nlp, v, lambda, Collocation::HessianMode::kNestedAd, true);
+    ASSERT_EQ(rev.size(), exact.size());
+    double rev_worst = 0.0;
+    for (size_t k = 0; k < exact.size(); ++k) {
+      const double tol = 1e-9 * std::abs(exact[k]) + 1e-12 * largest;
+      rev_worst = std::max(rev_worst, std::abs(rev[k] - exact[k]) / tol);
+    }
+    EXPECT_LT(rev_worst, 1.0) << "phase " << phase << " seed " << seed;
+    // It came from the tape: the phase's functions can be taped.
+    const transcription::NodeFunctions& fn = *cp.phases[0].functions;
+    const Eigen::VectorXd z = v.segment(nlp.point_index(0, 0), 26);
+    const Eigen::VectorXd w = Eigen::VectorXd::Ones(fn.num_outputs());
+    Eigen::MatrixXd h;
+    EXPECT_TRUE(fn.WeightedHessian(z.data(), w.data(), {0, 1}, h));
   }
 }
 

@@ -74,15 +74,19 @@ TEST(VtolRegression, TakeoffFromTheFlownGuessIsCertifiedOnTheRefinedMesh) {
   o.refine_warm_start = true;
   o.refine_warm_scaled_termination = true;
   o.bound_actuator_interpolants = true;
+  o.reverse_mode_hessian = true;
   const VtolResult r = SolveVtolTakeoff(VtolTakeoffSpec{}, o);
-  // Measured with the AMF ordering: 6.739 MJ in 6.26 + 20.36 + 37.69 + 5.00
-  // s, 150 iterations (121 + 15 + 10 + 4; 158 with Ipopt's unscaled
-  // criteria on the warm passes, 184 without the interpolant rows).
+  // Measured with the AMF ordering and exact (reverse-mode) Hessians: 6.739
+  // MJ in 6.26 + 20.36 + 37.69 + 5.00 s, 141 iterations (113 + 15 + 6 + 7).
+  // With the differenced Hessians the same plan in 150 (121 + 15 + 10 + 4;
+  // 158 with Ipopt's unscaled criteria on the warm passes, 184 without the
+  // interpolant rows).
   // Before it (MUMPS' automatic ordering, not repeatable): 6.755 MJ in 6.56
   // + 14.15 + 43.76 + 5.00 s; where the first climb ends is not determined by
   // energy (docs/tiltwing.md), so the split follows the iteration path.
   ExpectConvergedNear(r, 6.739, {6.26, 20.35, 37.69, 5.0});
-  // The warm-started passes after the first: 29 iterations measured, 37 with
+  // The warm-started passes after the first: 28 iterations measured (29
+  // with the differenced Hessians), 37 with
   // Ipopt's unscaled criteria, 62 cold on the same meshes (before the fixed
   // ordering).
   ASSERT_GE(r.mesh_passes.size(), 2u);

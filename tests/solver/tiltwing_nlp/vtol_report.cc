@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   }
   if (std::getenv("NODC")) o.divide_and_conquer = false;
   if (std::getenv("AD2")) o.differenced_hessian = false;
+  if (std::getenv("REVHESS")) o.reverse_mode_hessian = true;
   if (const char* s = std::getenv("RATEW")) o.rate_penalty_w = std::atof(s);
   if (const char* s = std::getenv("MU")) o.mu_strategy = s;
   if (const char* s = std::getenv("ORDER")) o.mumps_pivot_order = std::atoi(s);

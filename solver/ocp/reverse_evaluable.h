@@ -1,0 +1,33 @@
+#pragma once
+
+#include "solver/ocp/reverse_ad.h"
+
+namespace vertiplan::ocp {
+
+// Optional reverse-mode entry points. A model, running cost or path
+// constraint that also derives from the matching interface can be taped
+// (Rev), and the NLP then takes the gradients of its differenced Hessian by
+// one backward sweep each (nlp::Settings::reverse_mode_gradients). Each must
+// compute the same function as the object's double overload.
+class ReverseDynamics {
+ public:
+  virtual ~ReverseDynamics() = default;
+  virtual void EvaluateReverse(const RevVector& x, const RevVector& u,
+                               const RevVector& p, RevVector& xdot) const = 0;
+};
+
+class ReverseRunningCost {
+ public:
+  virtual ~ReverseRunningCost() = default;
+  virtual Rev EvaluateReverse(const RevVector& x, const RevVector& u,
+                              const RevVector& p) const = 0;
+};
+
+class ReversePathConstraint {
+ public:
+  virtual ~ReversePathConstraint() = default;
+  virtual void EvaluateReverse(const RevVector& x, const RevVector& u,
+                               const RevVector& p, RevVector& g) const = 0;
+};
+
+}  // namespace vertiplan::ocp
