@@ -6,7 +6,8 @@
 //            vectors: the baseline, the ocp::Ad1/Ad2 of before)
 //   ocp      ocp::Ad1 / ocp::Ad2 (solver/ocp/autodiff.h)
 // and the Hessian the NLP now uses (Collocation::kDifferencedGradient):
-// forward differences of 26 ocp::Ad1 gradients of sum_k lambda_k f_k.
+// forward differences of 26 ocp::Ad1 gradients of sum_k lambda_k f_k, and
+// the exact one by forward-over-reverse on the tape (ocp::Rev).
 // Every evaluation uses a fresh input (the model remembers the loads of its
 // last input: repeating one would time the cache).
 // Times are medians over --samples samples of --reps evaluations each, per
@@ -26,6 +27,7 @@
 #include "solver/models/tiltwing.h"
 #include "solver/models/tiltwing_trim.h"
 #include "solver/ocp/autodiff.h"
+#include "solver/ocp/reverse_ad.h"
 
 namespace {
 
@@ -143,6 +145,37 @@ void DifferencedHessian(const TiltwingModel& model, const Eigen::VectorXd& z,
   w.hess = 0.5 * (w.hess + w.hess.transpose()).eval();
 }
 
+// The same by forward-over-reverse on the tape (exact; what the take-off
+// NLP uses with reverse_mode_hessian): one recording, one backward sweep,
+// one tangent sweep per column.
+struct ReverseWork {
+  vertiplan::ocp::RevTape tape;
+  vertiplan::ocp::RevVector x{kNx}, u{kNu}, p{0}, f{kNx};
+  Eigen::MatrixXd hess = Eigen::MatrixXd::Zero(kN, kN);
+  Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(kNx, 0.5, 1.5);
+};
+
+void ReverseHessian(const TiltwingModel& model, const Eigen::VectorXd& z_in,
+                    ReverseWork& w) {
+  const Eigen::VectorXd& z = Fresh(z_in);
+  w.tape.Begin();
+  for (int i = 0; i < kNx; ++i) w.x[i] = w.tape.Variable(z[i]);
+  for (int i = 0; i < kNu; ++i) w.u[i] = w.tape.Variable(z[kNx + i]);
+  model.EvaluateReverse(w.x, w.u, w.p, w.f);
+  w.tape.End();
+  w.tape.ClearAdjoints();
+  for (int k = 0; k < kNx; ++k) w.tape.AddSeed(w.f[k], w.lambda[k]);
+  w.tape.Sweep();
+  const int first_op = w.u[kNu - 1].i + 1;
+  for (int c = 0; c < kN; ++c) {
+    w.tape.ClearTangents();
+    w.tape.SetTangent(c < kNx ? w.x[c].i : w.u[c - kNx].i, 1.0);
+    w.tape.TangentSweep(first_op);
+    for (int b = 0; b < kN; ++b)
+      w.hess(b, c) = w.tape.second(b < kNx ? w.x[b].i : w.u[b - kNx].i);
+  }
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -208,6 +241,11 @@ int main(int argc, char** argv) {
       Measure([&] { DifferencedHessian(model, z, hf); }, samples, hreps);
   const double hfrel =
       (hf.hess - ho.hess).norm() / std::max(1e-300, ho.hess.norm());
+  ReverseWork hr;
+  const Timing thr =
+      Measure([&] { ReverseHessian(model, z, hr); }, samples, hreps);
+  const double hrrel =
+      (hr.hess - ho.hess).norm() / std::max(1e-300, ho.hess.norm());
   // Same numbers from both scalar types (the bench checks its own work).
   const double djac = (jd.jac - jo.jac).cwiseAbs().maxCoeff();
   const double dhess = (hd.hess - ho.hess).cwiseAbs().maxCoeff();
@@ -226,10 +264,16 @@ int main(int argc, char** argv) {
               tho.median_us, tho.allocations, tho.median_us / thd.median_us);
   std::printf("%-10s %-8s %12.2f %12ld %8.2f\n", "hessian", "differ.",
               thf.median_us, thf.allocations, thf.median_us / thd.median_us);
+  std::printf("%-10s %-8s %12.2f %12ld %8.2f\n", "hessian", "reverse",
+              thr.median_us, thr.allocations, thr.median_us / thd.median_us);
   std::printf("max |difference|: jacobian %.3g, hessian %.3g\n", djac, dhess);
   std::printf(
       "differenced hessian: relative Frobenius error %.3g, %.1fx faster"
       " than ocp Ad2\n",
       hfrel, tho.median_us / thf.median_us);
-  return djac == 0.0 && dhess == 0.0 && hfrel < 1e-5 ? 0 : 1;
+  std::printf(
+      "reverse hessian: relative Frobenius error %.3g, %.1fx faster than the"
+      " differenced one\n",
+      hrrel, thf.median_us / thr.median_us);
+  return djac == 0.0 && dhess == 0.0 && hfrel < 1e-5 && hrrel < 1e-12 ? 0 : 1;
 }
