@@ -147,7 +147,7 @@ void DifferencedHessian(const TiltwingModel& model, const Eigen::VectorXd& z,
 
 // The same by forward-over-reverse on the tape (exact; what the take-off
 // NLP uses with reverse_mode_hessian): one recording, one backward sweep,
-// one tangent sweep per column.
+// one tangent sweep per four columns.
 struct ReverseWork {
   vertiplan::ocp::RevTape tape;
   vertiplan::ocp::RevVector x{kNx}, u{kNu}, p{0}, f{kNx};
@@ -167,12 +167,17 @@ void ReverseHessian(const TiltwingModel& model, const Eigen::VectorXd& z_in,
   for (int k = 0; k < kNx; ++k) w.tape.AddSeed(w.f[k], w.lambda[k]);
   w.tape.Sweep();
   const int first_op = w.u[kNu - 1].i + 1;
-  for (int c = 0; c < kN; ++c) {
+  auto node = [&](int c) { return c < kNx ? w.x[c].i : w.u[c - kNx].i; };
+  constexpr int kLanes = vertiplan::ocp::RevTape::kLanes;
+  for (int c0 = 0; c0 < kN; c0 += kLanes) {
+    const int lanes = std::min(kLanes, kN - c0);
     w.tape.ClearTangents();
-    w.tape.SetTangent(c < kNx ? w.x[c].i : w.u[c - kNx].i, 1.0);
+    for (int l = 0; l < lanes; ++l) w.tape.SetTangent(node(c0 + l), l, 1.0);
     w.tape.TangentSweep(first_op);
-    for (int b = 0; b < kN; ++b)
-      w.hess(b, c) = w.tape.second(b < kNx ? w.x[b].i : w.u[b - kNx].i);
+    for (int l = 0; l < lanes; ++l) {
+      for (int b = 0; b < kN; ++b)
+        w.hess(b, c0 + l) = w.tape.second(node(b), l);
+    }
   }
 }
 

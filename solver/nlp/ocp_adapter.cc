@@ -1,5 +1,6 @@
 #include "solver/nlp/ocp_adapter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -96,11 +97,17 @@ class PhaseFunctions final : public transcription::NodeFunctions {
     tape.Sweep();
     const int first_op = nz > 0 ? zr[nz - 1].i + 1 : 1;
     h.setZero(nz, nz);
-    for (int c : cols) {
+    constexpr int kLanes = ocp::RevTape::kLanes;
+    const int nc = static_cast<int>(cols.size());
+    for (int c0 = 0; c0 < nc; c0 += kLanes) {
+      const int lanes = std::min(kLanes, nc - c0);
       tape.ClearTangents();
-      tape.SetTangent(zr[c].i, 1.0);
+      for (int l = 0; l < lanes; ++l)
+        tape.SetTangent(zr[cols[c0 + l]].i, l, 1.0);
       tape.TangentSweep(first_op);
-      for (int b : cols) h(b, c) = tape.second(zr[b].i);
+      for (int l = 0; l < lanes; ++l) {
+        for (int b : cols) h(b, cols[c0 + l]) = tape.second(zr[b].i, l);
+      }
     }
     return true;
   }

@@ -40,25 +40,41 @@ void RevTape::Sweep() {
   }
 }
 
-void RevTape::ClearTangents() { tan_.assign(size_, 0.0); }
+void RevTape::ClearTangents() {
+  tan_.assign(static_cast<size_t>(kLanes) * size_, 0.0);
+}
 
 void RevTape::TangentSweep(int first_op) {
+  constexpr int L = kLanes;
   double* tan = tan_.data();
   const Node* nodes = nodes_.data();
   for (int k = first_op; k < size_; ++k) {
     const Node& n = nodes[k];
-    tan[k] = n.da * tan[n.a] + n.db * tan[n.b];
+    const double* ta = tan + L * n.a;
+    const double* tb = tan + L * n.b;
+    double* t = tan + L * k;
+    for (int l = 0; l < L; ++l) t[l] = n.da * ta[l] + n.db * tb[l];
   }
-  tan[0] = 0.0;
-  adj2_.assign(size_, 0.0);
+  adj2_.assign(static_cast<size_t>(L) * size_, 0.0);
   double* adj2 = adj2_.data();
   const double* adj = adj_.data();
   for (int k = size_ - 1; k > 0; --k) {
     const Node& n = nodes[k];
-    const double a = adj[k], a2 = adj2[k];
-    const double ta = tan[n.a], tb = tan[n.b];
-    adj2[n.a] += n.da * a2 + (n.daa * ta + n.dab * tb) * a;
-    adj2[n.b] += n.db * a2 + (n.dab * ta + n.dbb * tb) * a;
+    const double a = adj[k];
+    const double* a2 = adj2 + L * k;
+    const double* ta = tan + L * n.a;
+    const double* tb = tan + L * n.b;
+    // Both updates computed before either is applied: a and b may be the
+    // same node (x * x).
+    double ua[L], ub[L];
+    for (int l = 0; l < L; ++l) {
+      ua[l] = n.da * a2[l] + (n.daa * ta[l] + n.dab * tb[l]) * a;
+      ub[l] = n.db * a2[l] + (n.dab * ta[l] + n.dbb * tb[l]) * a;
+    }
+    double* pa = adj2 + L * n.a;
+    for (int l = 0; l < L; ++l) pa[l] += ua[l];
+    double* pb = adj2 + L * n.b;
+    for (int l = 0; l < L; ++l) pb[l] += ub[l];
   }
 }
 

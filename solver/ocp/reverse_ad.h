@@ -63,15 +63,22 @@ class RevTape {
   void Sweep();
   double adjoint(int node) const { return adj_[node]; }
 
-  // Second-order adjoint after Sweep(): with the tangent of the inputs set
-  // by SetTangent (all others zero: ClearTangents first), TangentSweep()
-  // gives in second(node) the derivative of adjoint(node) along that
-  // tangent, i.e. H t for the inputs (H the Hessian of the seeded sum).
-  // Nodes below first_op are inputs (their tangents are not recomputed).
+  // Second-order adjoint after Sweep(), for kLanes tangent directions at
+  // once (one pass over the tape for all of them): with the inputs'
+  // tangents set by SetTangent (all others zero: ClearTangents first),
+  // TangentSweep() gives in second(node, lane) the derivative of
+  // adjoint(node) along that lane's tangent, i.e. H t for the inputs (H the
+  // Hessian of the seeded sum). Nodes below first_op are inputs (their
+  // tangents are not recomputed).
+  static constexpr int kLanes = 4;
   void ClearTangents();
-  void SetTangent(int node, double t) { tan_[node] = t; }
+  void SetTangent(int node, int lane, double t) {
+    tan_[kLanes * node + lane] = t;
+  }
   void TangentSweep(int first_op);
-  double second(int node) const { return adj2_[node]; }
+  double second(int node, int lane) const {
+    return adj2_[kLanes * node + lane];
+  }
   int size() const { return size_; }
   int capacity() const { return capacity_; }
   unsigned generation() const { return generation_; }

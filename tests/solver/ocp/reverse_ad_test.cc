@@ -81,15 +81,34 @@ TEST(ReverseAd, GradientAndSecondOrderAdjointMatchNestedForwardAd) {
     EXPECT_NEAR(tape.adjoint(zr[a].i), g_ref[a], 1e-13 * std::abs(g_ref[a]))
         << a;
   }
+  // One column per lane; then the three columns again in other lanes, with
+  // a combined direction in the last: lanes are independent and linear.
+  tape.ClearTangents();
+  for (int c = 0; c < 3; ++c) tape.SetTangent(zr[c].i, c, 1.0);
+  tape.TangentSweep(zr[2].i + 1);
   for (int c = 0; c < 3; ++c) {
-    tape.ClearTangents();
-    tape.SetTangent(zr[c].i, 1.0);
-    tape.TangentSweep(zr[2].i + 1);
     for (int b = 0; b < 3; ++b) {
       const double ref = h_ref[3 * b + c];
-      EXPECT_NEAR(tape.second(zr[b].i), ref, 1e-12 * (1.0 + std::abs(ref)))
+      EXPECT_NEAR(tape.second(zr[b].i, c), ref, 1e-12 * (1.0 + std::abs(ref)))
           << b << "," << c;
     }
+  }
+  static_assert(RevTape::kLanes == 4);
+  tape.ClearTangents();
+  for (int c = 0; c < 3; ++c) {
+    tape.SetTangent(zr[c].i, c + 1, 1.0);
+    tape.SetTangent(zr[c].i, 0, 0.5 * (c + 1));
+  }
+  tape.TangentSweep(zr[2].i + 1);
+  for (int b = 0; b < 3; ++b) {
+    double combined = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(tape.second(zr[b].i, c + 1), h_ref[3 * b + c],
+                  1e-12 * (1.0 + std::abs(h_ref[3 * b + c])));
+      combined += 0.5 * (c + 1) * h_ref[3 * b + c];
+    }
+    EXPECT_NEAR(tape.second(zr[b].i, 0), combined,
+                1e-12 * (1.0 + std::abs(combined)));
   }
   // The gradient is not trivially zero (the test would pass on nothing).
   EXPECT_GT(std::abs(g_ref[0]) + std::abs(g_ref[1]) + std::abs(g_ref[2]), 0.1);
