@@ -58,8 +58,8 @@ bool VtolTakeoffFromRequest(const json& mission, const json& solver,
   // warm-started with the previous pass's multipliers and stopped on the
   // scaled KKT error, the actuator rates and positions bounded on their whole
   // interpolants, exact Hessians by forward-over-reverse (certified, 141
-  // iterations, 10.9 s CPU on a machine where the differenced Hessians took
-  // 20.4 s). The request's solver fields override.
+  // iterations, 9.9-10.1 s against 15.2 s with the differenced Hessians in
+  // the same minutes). The request's solver fields override.
   *options = missions::VtolSolveOptions{};
   options->divide_and_conquer = false;
   options->intervals = {8, 8, 12, 10};

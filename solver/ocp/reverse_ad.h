@@ -14,8 +14,9 @@ namespace vertiplan::ocp {
 // thread's RevTape; one backward sweep then gives the gradient of a weighted
 // sum of outputs with respect to all inputs at a cost of a few function
 // evaluations, whatever the number of inputs (forward mode, Ad1, costs one
-// evaluation per input). The NLP's differenced Hessian takes one such
-// gradient per Hessian column instead of an Ad1 Jacobian.
+// evaluation per input); tangent sweeps over the same tape then give exact
+// Hessian columns (second-order adjoint), four per sweep, which is how the
+// NLP takes a tapeable point's Hessian (NodeFunctions::WeightedHessian).
 //
 // A Rev made from a double is a constant (index -1, never on the tape);
 // RevTape::Variable makes an input. Sums with a constant keep the operand's

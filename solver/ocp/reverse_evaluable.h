@@ -6,9 +6,9 @@ namespace vertiplan::ocp {
 
 // Optional reverse-mode entry points. A model, running cost or path
 // constraint that also derives from the matching interface can be taped
-// (Rev), and the NLP then takes the gradients of its differenced Hessian by
-// one backward sweep each (nlp::Settings::reverse_mode_gradients). Each must
-// compute the same function as the object's double overload.
+// (Rev), and the NLP can then take each point's exact Hessian by
+// forward-over-reverse on the tape (nlp::Settings::reverse_mode_hessian).
+// Each must compute the same function as the object's double overload.
 class ReverseDynamics {
  public:
   virtual ~ReverseDynamics() = default;
