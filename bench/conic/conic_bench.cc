@@ -300,9 +300,9 @@ int main(int argc, char** argv) {
   }  // built-in cases
   if (o.kernels) {
     std::printf(
-        "| problem | KKT dim | L nnz | factor [us] | solve, refined [us] "
-        "(steps) | 2 fused solves, refined [us] | solve, no refinement [us] "
-        "|\n|---|---|---|---|---|---|---|\n");
+        "| problem | KKT dim | L nnz | supernodes | factor [us] | solve, "
+        "refined [us] (steps) | 2 fused solves, refined [us] | solve, no "
+        "refinement [us] |\n|---|---|---|---|---|---|---|---|\n");
     for (const Case& c : cases) {
       if (!o.filter.empty() && c.name.find(o.filter) == std::string::npos) {
         continue;
@@ -311,10 +311,11 @@ int main(int argc, char** argv) {
         const bench::KernelTimes k = bench::TimeKernels(
             c.problem, o.reps, eb, o.expansion_min_dim, o.condense);
         std::printf(
-            "| %s%s%s | %d | %ld | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
+            "| %s%s%s | %d | %ld | %d | %.1f | %.1f (%.0f) | %.1f | %.1f |\n",
             c.name.c_str(), eb ? "" : " [no-elim]",
-            o.condense ? "" : " [no-cond]", k.dim, k.factor_nnz, k.factor_us,
-            k.solve_us, k.refinements, k.solve2_us, k.solve_norefine_us);
+            o.condense ? "" : " [no-cond]", k.dim, k.factor_nnz, k.supernodes,
+            k.factor_us, k.solve_us, k.refinements, k.solve2_us,
+            k.solve_norefine_us);
       }
     }
     return 0;

@@ -66,6 +66,7 @@ KernelTimes TimeKernels(const Problem& pr, int reps, bool eliminate_bounds,
   plain.Factor();
   out.dim = kkt.dim();
   out.factor_nnz = kkt.factor_nnz();
+  out.supernodes = kkt.factor_supernodes();
   std::vector<double> rx(n), rz(p + m), x1(n), z1(p + m), x2(n), z2(p + m);
   for (int i = 0; i < n; ++i) rx[i] = 1.0 + 0.01 * (i % 7);
   for (int i = 0; i < p + m; ++i) rz[i] = 0.5 - 0.01 * (i % 5);

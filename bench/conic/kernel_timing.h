@@ -12,6 +12,7 @@ namespace vertiplan::conic::bench {
 struct KernelTimes {
   int dim = 0;
   long factor_nnz = 0;
+  int supernodes = 0;  // supernodes of L
   double factor_us = 0, solve_us = 0, solve2_us = 0, solve_norefine_us = 0;
   double refinements = 0;  // steps taken by the refined single solve
 };

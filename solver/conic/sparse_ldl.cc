@@ -118,6 +118,17 @@ int SparseLdl::Factor(const double* ax, const signed char* signs, double eps,
   return regularised;
 }
 
+int SparseLdl::supernodes() const {
+  int count = 0;
+  for (int j = 0; j < n_; ++j) {
+    const int len = lp_[j + 1] - lp_[j];
+    const bool joins_next = j + 1 < n_ && len > 0 && li_[lp_[j]] == j + 1 &&
+                            len == lp_[j + 2] - lp_[j + 1] + 1;
+    if (!joins_next) ++count;
+  }
+  return count;
+}
+
 void SparseLdl::Solve(double* x) const {
   const int n = n_;
   const int* lp = lp_.data();

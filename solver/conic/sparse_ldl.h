@@ -34,6 +34,11 @@ class SparseLdl {
 
   int dim() const { return n_; }
   long factor_nnz() const { return static_cast<long>(li_.size()); }
+  // Supernodes of L after Analyze(): maximal runs of columns j, j + 1
+  // with L(j + 1, j) the first entry below the diagonal and one entry more
+  // in column j than in j + 1 (the dense blocks a supernodal kernel would
+  // work on).
+  int supernodes() const;
   const std::vector<double>& d() const { return d_; }
 
  private:

@@ -37,10 +37,10 @@ struct Settings {
   // models (tilt-wing: about 20x); relative error about 1e-7.
   bool differenced_hessian = false;
   // With exact_hessian: exact second derivatives by forward-over-reverse
-  // mode (one taped evaluation per point, one tangent sweep per column)
-  // where a phase's model, running cost and path constraints implement the
-  // ocp::Reverse* interfaces (tilt-wing); elsewhere, and when false, as
-  // differenced_hessian says.
+  // mode (one taped evaluation per point, one tangent sweep per
+  // ocp::RevTape::kLanes columns) where a phase's model, running cost and path
+  // constraints implement the ocp::Reverse* interfaces (tilt-wing); elsewhere,
+  // and when false, as differenced_hessian says.
   bool reverse_mode_hessian = false;
   // Hermite-Simpson: keep the quadratic control interpolant inside the
   // control bounds between the collocation points too (InterpolantRows: one

@@ -40,7 +40,8 @@ class Collocation {
   // Whatever the mode: exact second derivatives by forward-over-reverse
   // where a phase's node functions can be taped (NodeFunctions::
   // WeightedHessian: one recording per point and one tangent sweep per
-  // Hessian column, cheaper than either mode above); the mode elsewhere.
+  // four Hessian columns, cheaper than either mode above); the mode
+  // elsewhere.
   void set_reverse_hessian(bool on) { reverse_hessian_ = on; }
   bool reverse_hessian() const { return reverse_hessian_; }
 

@@ -8,6 +8,7 @@ target_link_libraries(conic_test_support PUBLIC vertiplan_solver)
 
 vertiplan_add_gtest(NAME conic_unit_test
   SOURCES cone_set_test.cc kkt_system_test.cc kkt_bounds_test.cc
+    sparse_ldl_test.cc
   LIBS conic_test_support
   LABELS conic)
 vertiplan_add_gtest(NAME conic_testsets_test
