@@ -101,9 +101,7 @@ class KktSystem {
   long kkt_nnz() const { return static_cast<long>(rows_.size()); }
   long factor_nnz() const;
   // Supernodes of the LDL' factor (0 for the "eigen" backend).
-  int factor_supernodes() const {
-    return use_eigen_ ? 0 : ldl_.supernodes();
-  }
+  int factor_supernodes() const { return use_eigen_ ? 0 : ldl_.supernodes(); }
   int regularised_pivots() const { return regularised_; }
   const std::string& backend() const { return options_.backend; }
   // The stored matrix in the original order (upper triangle, values incl.
